@@ -1,7 +1,8 @@
 """A hypothesis strategy of random ROBOTC programs for the lowering's semantic-preservation test:
 expressions mixing int, long, char, bool and float, with side effects inside them (`++`, `--`,
 assignments, calls of functions that print and change globals), `&&`, `||` and `?:`, casts,
-array elements, in statements, conditions, loops with `continue`, steps and do-while conditions.
+array elements, the clock (nSysTime and a timer, which the CPU time of every operation moves), in
+statements, conditions, loops with `continue`, steps and do-while conditions.
 
 Each program is PRELUDE followed by a random `task main`. Programs are valid robotc4 and never stop with a runtime error: integer divisors are `(e | 1)`,
 float ones nonzero literals, indexes `(e & 3)`, shift counts `(e & 7)`; loop counters are never
@@ -56,9 +57,10 @@ def _ints(lo: int, hi: int) -> st.SearchStrategy:
 
 
 _BOOLS = st.booleans()
+CLOCKS = ("nSysTime", "time1[T1]")  # read only; they change with every operation's CPU time
 _LEAVES = {
     numeric: tuple((text, kind) for kind in (INT_KINDS if numeric else (*INT_KINDS, "float"))
-                   for text in VARS[kind] + LITERALS[kind])
+                   for text in VARS[kind] + LITERALS[kind]) + tuple((c, "long") for c in CLOCKS)
     for numeric in (True, False)
 }
 

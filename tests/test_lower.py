@@ -3,11 +3,10 @@ under programs/ and tests/, and random programs), and the Algorithm 2 atan2 agai
 
 Semantic preservation means: the original run in robotc4 and the lowered program run in robotc2
 print the same debug stream, end the same way at the same time, leave every global with the same
-value and give the same trace, exactly. Both run on a clock that does not depend on how many
-instructions a program executes (no CPU cost per operation, no time-slice ends between waits):
-the lowered program has more statements by design (each temporary is a store), and with a cost
-per operation it would run later by that many operations, as it would on the brick. A program
-that computes for most of its time (busy waits) depends on its instruction count and is skipped.
+value and give the same trace, exactly, on the NXT's own clock (CPU time per operation, time
+slices): the VM charges a statement that breaks the one-operator rule as its single-operator
+form (nxtemu.vm.costs), so the lowering takes the same time at every point. Random programs read
+the clock and run at 1 ms an operation, so one operation charged out of place changes them.
 
 A program that calls atan2 or tan is compared against itself with the same added functions: the
 runtime's robotc4 atan2 rounds differently (test_atan2_agrees_with_math_atan2 bounds by how much).
@@ -38,7 +37,10 @@ from nxtemu.vm.compiler import compile_program
 from nxtemu.vm.scheduler import SchedulerOptions
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-NO_CPU_TIME = dict(op_cost_ns=0, slice_ops=10**6)
+# Random programs read the clock: at 1 ms an operation, every operation charged earlier or later
+# than in the original changes what they print. They run for at most a few thousand operations.
+SLOW_CPU = SchedulerOptions(op_cost_ns=1_000_000)
+RANDOM_LIMIT_S = 600
 
 
 def lowered(text: str) -> str:
@@ -47,8 +49,9 @@ def lowered(text: str) -> str:
     return print_program(low, program.preprocessed.comments + support_comments(low))
 
 
-def run(program: Program, limit: float, trace: bool = True) -> RunResult:
-    return run_program(program, time_limit_s=limit, options=SchedulerOptions(**NO_CPU_TIME),
+def run(program: Program, limit: float, trace: bool = True,
+        options: SchedulerOptions | None = None) -> RunResult:
+    return run_program(program, time_limit_s=limit, options=options,
                        trace_period_s=0.01 if trace else None)
 
 
@@ -70,7 +73,7 @@ def assert_same_run(text: str, filename: str, limit: float, trace: bool = True) 
     with_support = add_support_functions(original.tree, original.analysis)
     if with_support.items != original.tree.items:
         reference = load_source(print_program(with_support), filename, dialect="robotc4")
-    low = lower_program(original.tree, original.analysis)
+    low = lower_program(reference.tree, reference.analysis)
     lowered_program = load_source(print_program(low), "lowered_" + filename, dialect="robotc2")
     expected = run(reference, limit, trace)
     assert outcome(run(lowered_program, limit, trace), lowered_program) == outcome(
@@ -314,6 +317,8 @@ EDGE_CASES = {
     "atan2_and_tan": "task main() { float s = 0; for (int i = -5; i <= 5; i++) { "
                      "s += atan2(i * 0.3, i - 1.5) + tan(i * 0.1); } "
                      'writeDebugStreamLine("%.9g", s); }',
+    "memset_address": "long big[2][2]; task main() { big[1][1] = 7; memset(&big, 255, 12); "
+                      'writeDebugStreamLine("%d %d", big[0][0] * 2 + 1, big[1][1]); }',
     "widths": "long L = 100000; int i = 300; char c = 100; task main() { "
               "long r = L * i + c * c * c; int w = i * i * 2; c = c * 3 + 1; "
               'writeDebugStreamLine("%d %d %d", r, w, c); }',
@@ -336,23 +341,9 @@ def test_every_program_runs_the_same_lowered(path: str) -> None:
     with open(path, encoding="utf-8") as handle:
         text = handle.read()
     try:
-        probe = run_program(load_source(text, path, dialect="robotc4"), time_limit_s=30)
+        load_source(text, path, dialect="robotc4")
     except NxtError as error:  # every example program must compile
         pytest.fail(f"{path} does not compile: {error.render()}")
-    cpu_ns = probe.namespace["_ops"] * SchedulerOptions().op_cost_ns
-    if cpu_ns > 0.5 * probe.sim_time_ms * 1e6:
-        # Busy waits: on an idle CPU they would spin without end, so compare on the NXT's own
-        # clock, where timing is the instruction count: exact when lowering adds no operation.
-        program = load_source(text, path, dialect="robotc4")
-        low = lower_program(program.tree, program.analysis)
-        if print_program(low) != print_program(program.tree):
-            pytest.skip("busy-waits, and lowering adds operations: its timing is its "
-                        "instruction count")
-        lowered_program = load_source(print_program(low), "lowered.c", dialect="robotc2")
-        runs = [run_program(p, time_limit_s=30, trace_period_s=0.01)
-                for p in (program, lowered_program)]
-        assert outcome(runs[1], lowered_program) == outcome(runs[0], program)
-        return
     result = assert_same_run(text, os.path.basename(path), 30)
     assert result.trace is not None and len(result.trace.rows) > 10
 
@@ -381,9 +372,10 @@ def test_random_programs_run_the_same_lowered(main: str) -> None:
     tree = ast.Program(_prelude() + parse(main, "random.c").items)
     original = _compiled(tree, "robotc4")
     low = _compiled(lower_program(tree, original.analysis), "robotc2")
-    expected = run(original, 1, trace=False)
-    assert expected.error is None  # the strategy makes programs that run to their end
-    assert outcome(run(low, 1, trace=False), low) == outcome(expected, original)
+    expected = run(original, RANDOM_LIMIT_S, trace=False, options=SLOW_CPU)
+    assert expected.error is None and expected.status == "finished"  # they run to their end
+    assert outcome(run(low, RANDOM_LIMIT_S, trace=False, options=SLOW_CPU), low) == outcome(
+        expected, original)
 
 
 @settings(RANDOM, max_examples=200)

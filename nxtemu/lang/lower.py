@@ -24,7 +24,7 @@ Expressions are lowered by nxtemu.lang.lower_expr; this module does statements a
 from __future__ import annotations
 
 import dataclasses
-from typing import Callable
+from typing import Callable, TypeVar
 
 from nxtemu.lang import ast
 from nxtemu.lang import builtins as bi
@@ -39,6 +39,7 @@ from nxtemu.lang.symbols import Analysis
 from nxtemu.lang.types import BASE_TYPES
 
 _TRUE = ast.BoolLit(True)
+_T = TypeVar("_T")
 
 
 def lower_program(program: ast.Program, analysis: Analysis) -> ast.Program:
@@ -235,19 +236,23 @@ class _Lowerer(ExprLowerer):
             return decl + [ast.While(_TRUE, new_body, loc=s.loc)]
         return decl + [ast.For(init, None, None, new_body, loc=s.loc)]
 
+    def for_init(self, init: ast.DeclStmt | ast.Expr) -> list[ast.Stmt]:
+        """A `for` initialiser that breaks the rule, as the statements before the loop (the last
+        declaration, when there is one, stays the loop's initialiser)."""
+        if isinstance(init, ast.DeclStmt):
+            return self.declaration(init)
+        return self.stmts(lambda: self.effect(init))
+
     def for_loop(self, s: ast.For) -> list[ast.Stmt]:
-        init_bad = s.init is not None and (
-            violates(s.init) if isinstance(s.init, ast.DeclStmt)
-            else any(breaks_rule(x, top=True) for x in _items(s.init)))
-        step_bad = s.step is not None and any(breaks_rule(x, top=True) for x in _items(s.step))
-        cond_bad = s.cond is not None and breaks_rule(s.cond)
+        init_bad, cond_bad, step_bad = bad_for_parts(s)
         pre: list[ast.Stmt] = []
         init = s.init
-        if init_bad and isinstance(init, ast.DeclStmt):
-            lowered = self.declaration(init)
-            pre, init = (lowered[:-1], lowered[-1]) if len(init.decls) == 1 else (lowered, None)
-        elif init_bad:
-            pre, init = self.stmts(lambda: self.effect(s.init)), None
+        if init_bad:
+            lowered = self.for_init(init)
+            if isinstance(init, ast.DeclStmt) and len(init.decls) == 1:
+                pre, init = lowered[:-1], lowered[-1]
+            else:
+                pre, init = lowered, None
         if step_bad:
             step = lambda: self.stmts(lambda: self.effect(s.step))  # noqa: E731
             loop = self.flagged(init, step, s.cond, s.body, s)
@@ -258,6 +263,47 @@ class _Lowerer(ExprLowerer):
         if init_bad and init is None and isinstance(s.init, ast.DeclStmt):
             return [ast.Block(tuple(pre + loop), loc=s.loc)]  # its names stay in the loop's scope
         return pre + loop
+
+
+def bad_for_parts(s: ast.For) -> tuple[bool, bool, bool]:
+    """Which of a `for`'s initialiser, condition and step break the rule."""
+    init_bad = s.init is not None and (
+        violates(s.init) if isinstance(s.init, ast.DeclStmt)
+        else any(breaks_rule(x, top=True) for x in _items(s.init)))
+    cond_bad = s.cond is not None and breaks_rule(s.cond)
+    step_bad = s.step is not None and any(breaks_rule(x, top=True) for x in _items(s.step))
+    return init_bad, cond_bad, step_bad
+
+
+class PartLowerer(_Lowerer):
+    """The parts of statements that break the rule, each in the single-operator form `lower`
+    writes, one at a time: what the VM charges them as (nxtemu.vm.costs). `origins` maps each
+    `if` made for `&&`, `||` or `?:` (by id) to itself and the operator it evaluates."""
+
+    def __init__(self, analysis: Analysis, program: ast.Program):
+        super().__init__(analysis, program_names(program))
+
+    def simple(self, s: ast.ExprStmt | ast.DeclStmt) -> list[ast.Stmt]:
+        return self.part(lambda: self.stmt(s))
+
+    def condition(self, e: ast.Expr) -> tuple[list[ast.Stmt], ast.Expr]:
+        """What evaluates `e` before the statement that tests it, and what it tests."""
+        return self.part(lambda: self.capture(lambda: self.value(e)))
+
+    def exit(self, cond: ast.Expr) -> list[ast.Stmt]:
+        return self.part(lambda: self.exit_test(cond))
+
+    def effects(self, e: ast.Expr) -> list[ast.Stmt]:
+        return self.part(lambda: self.stmts(lambda: self.effect(e)))
+
+    def for_init(self, init: ast.DeclStmt | ast.Expr) -> list[ast.Stmt]:
+        return self.part(lambda: super(PartLowerer, self).for_init(init))
+
+    def part(self, lower: Callable[[], _T]) -> _T:
+        """`lower()` on its own: the calls marked impure are the new nodes of one part (the
+        nodes of the parts before may be gone, and their ids reused)."""
+        self.impure = set()
+        return lower()
 
 
 class _Renumber(ast.NodeTransformer):

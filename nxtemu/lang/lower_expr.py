@@ -42,21 +42,31 @@ def type_spec(t: Type, const: bool = False) -> ast.TypeSpec:
 
 class Out:
     """Statements being emitted, each marked observable when it has a side effect or can stop
-    the program (so nothing may move across it)."""
+    the program (so nothing may move across it), and timed when it is an `if`, which the VM
+    charges apart (nxtemu.vm.costs), so that the clock and the devices may read differently
+    after it."""
 
     def __init__(self) -> None:
         self.stmts: list[ast.Stmt] = []
         self.observable: list[bool] = []
+        self.timed: list[bool] = []
 
-    def add(self, s: ast.Stmt, observable: bool) -> None:
-        self.stmts.append(s)
-        self.observable.append(observable)
+    def add(self, s: ast.Stmt, observable: bool, timed: bool = False) -> None:
+        self.insert(len(self.stmts), s, observable, timed)
+
+    def insert(self, at: int, s: ast.Stmt, observable: bool, timed: bool = False) -> None:
+        self.stmts.insert(at, s)
+        self.observable.insert(at, observable)
+        self.timed.insert(at, timed)
 
     def mark(self) -> int:
         return len(self.stmts)
 
     def since(self, mark: int) -> bool:
         return any(self.observable[mark:])
+
+    def timed_since(self, mark: int) -> bool:
+        return any(self.timed[mark:])
 
 
 class ExprLowerer:
@@ -75,6 +85,9 @@ class ExprLowerer:
         self.out = Out()
         self.loc = None
         self.const = False  # lowering a const declaration: its temporaries are const too
+        # id of each `if` made for && || ?: -> that `if` (kept, so that its id stays its own) and
+        # the operator it evaluates
+        self.origins: dict[int, tuple[ast.If, ast.Expr]] = {}
 
     # helpers ------------------------------------------------------------------------------
     def node(self, cls: type, *args: object) -> ast.Node:
@@ -94,8 +107,7 @@ class ExprLowerer:
         if at is None:
             self.out.add(stmt, observable)
         else:
-            self.out.stmts.insert(at, stmt)
-            self.out.observable.insert(at, False)
+            self.out.insert(at, stmt, False)
         return self.node(ast.Name, name)
 
     def emit_expr(self, e: ast.Expr, observable: bool = True) -> None:
@@ -136,15 +148,24 @@ class ExprLowerer:
         """Whether what `e` reads could change (or fail) between here and its use."""
         return not (self.constant(e) or isinstance(e, ast.Name) and e.id in self.temps)
 
+    def moved(self, e: ast.Expr, mark: int) -> bool:
+        """Whether what `e` reads could have changed since `mark`: by a side effect, or, for
+        the clock and the devices, by the time an `if` emitted since takes."""
+        return (self.out.since(mark) and self.mutable(e)
+                or self.out.timed_since(mark) and self.reads_device(e))
+
+    def reads_device(self, e: ast.Node) -> bool:
+        return id(e) in self.a.devices or any(self.reads_device(c) for c in e.children())
+
     def pin(self, e: ast.Expr, mark: int, t: Type) -> ast.Expr:
-        """`e`, read at `mark` into a temporary if what was emitted since could change it."""
-        if self.out.since(mark) and self.mutable(e):
+        """`e`, read at `mark` into a temporary if it could have changed since."""
+        if self.moved(e, mark):
             return self.declare(t, e, at=mark)
         return e
 
     def pin_indices(self, lv: ast.Expr, mark: int) -> ast.Expr:
         """The place `lv` with its indexes read at `mark` if they could have changed since."""
-        if not self.out.since(mark):
+        if not (self.out.since(mark) or self.out.timed_since(mark)):
             return lv
         if isinstance(lv, ast.Index):
             index = self.pin(lv.index, mark, self.a.types.get(id(lv.index), BASE_TYPES["int"]))
@@ -230,7 +251,9 @@ class ExprLowerer:
             self.bool_temps.add(flag.id)
         body, observable = self.nested(self.setter(flag, e.right))
         cond = flag if e.op == "&&" else self.node(ast.Unary, "!", flag)
-        self.out.add(self.node(ast.If, cond, body, None), observable)
+        test = self.node(ast.If, cond, body, None)
+        self.origins[id(test)] = (test, e)
+        self.out.add(test, observable, timed=True)
         return flag
 
     def ternary(self, e: ast.Ternary) -> ast.Name:
@@ -238,8 +261,9 @@ class ExprLowerer:
         result = self.declare(self.type_of(e), None)
         then, then_obs = self.nested(self.setter(result, e.then))
         other, other_obs = self.nested(self.setter(result, e.other))
-        self.out.add(self.node(ast.If, cond, then, other),
-                     self.observable(cond) or then_obs or other_obs)
+        test = self.node(ast.If, cond, then, other)
+        self.origins[id(test)] = (test, e)
+        self.out.add(test, self.observable(cond) or then_obs or other_obs, timed=True)
         return result
 
     def setter(self, temp: ast.Name, e: ast.Expr) -> Callable[[], None]:
@@ -261,7 +285,7 @@ class ExprLowerer:
             return value if as_value else None
         value = self.to_atom(value, e.value)
         op = e.op[:-1]
-        if self.out.since(mark):  # the old value is read before the right side's effects
+        if self.moved(target, mark):  # the old value is read before the right side's effects
             old = self.declare(t, target, at=mark)
             target = self.pin_indices(target, mark)
             new: ast.Expr = self.node(ast.Binary, op, old, value)
@@ -307,6 +331,8 @@ class ExprLowerer:
             return e
         args: list[tuple[ast.Expr, int, ast.Expr]] = []
         for i, arg in enumerate(e.args):
+            if i in keep and isinstance(arg, ast.Unary) and arg.op == "&":
+                arg = arg.operand  # memset(&a, ...): robotc2 writes memset(a, ...)
             lowered = self.lvalue(arg) if i in keep else (
                 self.index_atom(arg) if is_device_call(e) else self.atom(arg))
             args.append((lowered, self.out.mark(), arg))
@@ -345,5 +371,5 @@ def _place_arguments(callee: object, count: int) -> set[int]:
                 if p.ref or isinstance(p.type, ArrayType)
                 or isinstance(p.type, StructType) and i < len(written) and written[i].ref}
     if isinstance(callee, bi.Function):
-        return set(callee.ref_params)
+        return set(callee.ref_params) | ({0} if callee.memory_param else set())
     return set()

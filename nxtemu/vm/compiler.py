@@ -3,8 +3,9 @@
 Each function becomes a Python function and each task a generator; a function that may wait or
 loop is a generator too, called with `yield from`, so a wait, a time slice's end or a task switch
 suspends the whole call chain. CPU time is charged by adding each straight-line run's operation
-count to the module global `_ops` at the start of the run; a task yields at every loop's back
-edge once `_ops` reaches `_slice`, the end of its time slice. Every Python line is mapped
+count (nxtemu.vm.costs) to the module global `_ops` at the start of the run, and each loop test's
+when it is tested; a task yields at every loop's back edge once `_ops` reaches `_slice`, the end
+of its time slice. Every Python line is mapped
 back to the ROBOTC statement it came from, so a runtime error names the program's line.
 """
 
@@ -16,6 +17,7 @@ from nxtemu.errors import AnalysisError, Loc
 from nxtemu.lang import ast
 from nxtemu.lang.symbols import Analysis, FuncInfo, Symbol
 from nxtemu.lang.types import ArrayType, StructType, Type, VoidType
+from nxtemu.vm.costs import Charge, Costs, LoopCharges
 from nxtemu.vm.exprs import ExprCompiler, zero_value
 
 SIMPLE = (ast.ExprStmt, ast.DeclStmt, ast.Empty)
@@ -54,14 +56,6 @@ class _Switch:
     used: bool = False
 
 
-def op_count(node: ast.Node) -> int:
-    """Operations an expression or simple statement costs: each operator, call, index, member,
-    assignment and cast counts one; names and literals are free."""
-    own = isinstance(node, (ast.Unary, ast.Binary, ast.Ternary, ast.Assign, ast.IncDec, ast.Call,
-                            ast.Index, ast.Member, ast.Cast, ast.VarDecl))
-    return own + sum(op_count(child) for child in node.children())
-
-
 class Compiler(ExprCompiler):
     def __init__(self, analysis: Analysis, filename: str, float32: bool = True):
         self.result = analysis
@@ -75,6 +69,8 @@ class Compiler(ExprCompiler):
         self.context: list[_Loop | _Switch] = []
         self.loc: Loc | None = None
         self.statics: list[tuple[int, str, Loc | None]] = []  # static locals' initial values
+        self.costs = Costs(analysis)
+        self.conditionals = self.costs.conditionals
 
     # emission ---------------------------------------------------------------------------------
     def emit(self, code: str, loc: Loc | None = None) -> None:
@@ -88,10 +84,10 @@ class Compiler(ExprCompiler):
     def compile(self) -> Compiled:
         program = self.result.program
         self.emit("_ONCE = (None,)")
-        self.emit("def _charge(n):")
+        self.emit("def _after(n, value):")  # `value`, then n operations charged
         self.emit("    global _ops")
         self.emit("    _ops += n")
-        self.emit("    return True")
+        self.emit("    return value")
         for item in program.items:
             if isinstance(item, ast.FuncDef) and item.body is not None:
                 self.function(self.result.func_of[id(item)], item.body)
@@ -145,43 +141,36 @@ class Compiler(ExprCompiler):
         self.func = None
 
     # statements -------------------------------------------------------------------------------
-    def block(self, stmts: tuple[ast.Stmt, ...] | list[ast.Stmt], first_extra: int = 0) -> None:
-        """Statements, with one `_ops +=` charging each straight-line run; `first_extra` is
-        charged with the first run (a loop's condition and step)."""
+    def block(self, stmts: tuple[ast.Stmt, ...] | list[ast.Stmt]) -> None:
+        """Statements, with one `_ops +=` charging each straight-line run (a nested `{ }` is
+        part of the run around it); a control statement's header is charged with the run
+        before it."""
+        start = len(self.lines)
         run: list[ast.Stmt] = []
-        for s in stmts:
+        for s in _flat(stmts):
             if isinstance(s, SIMPLE):
                 run.append(s)
                 continue
-            self.straight(run, extra=self.header_cost(s) + first_extra, loc=s.loc)
-            first_extra = 0
+            self.straight(run, self.costs.header(s), loc=s.loc)
             run = []
             self.stmt(s)
-        self.straight(run, extra=first_extra)
-        if not stmts and not first_extra:
+        self.straight(run)
+        if len(self.lines) == start:
             self.emit("pass")
 
-    def straight(self, run: list[ast.Stmt], extra: int = 0, loc: Loc | None = None) -> None:
-        cost = sum(max(op_count(s), 1) for s in run if not isinstance(s, ast.Empty)) + extra
-        if cost:
+    def straight(self, run: list[ast.Stmt], header: Charge | None = None,
+                 loc: Loc | None = None) -> None:
+        """A run charged when it starts, up to its first `&&`, `||` or `?:` that is charged
+        as an `if` (nxtemu.vm.costs); what comes after one is charged when its value is known."""
+        total = Charge(0)
+        for charge in [self.costs.simple(s) for s in run] + ([header] if header else []):
+            total.add(charge.head)
+            total.last = charge.last or total.last
+        if total.head:
             self.loc = run[0].loc if run else loc
-            self.emit(f"_ops += {cost}")
+            self.emit(f"_ops += {total.head}")
         for s in run:
             self.stmt(s)
-
-    @staticmethod
-    def header_cost(s: ast.Stmt) -> int:
-        """What a control statement costs before its body: its condition (loops charge their
-        condition per iteration inside the body instead)."""
-        if isinstance(s, ast.If):
-            return max(op_count(s.cond), 1)
-        if isinstance(s, ast.Switch):
-            return max(op_count(s.expr), 1)
-        if isinstance(s, ast.Return) and s.value is not None:
-            return op_count(s.value) + 1
-        if isinstance(s, ast.For) and s.init is not None:
-            return op_count(s.init) or 1
-        return 1 if isinstance(s, (ast.Return, ast.Break, ast.Continue)) else 0
 
     def stmt(self, s: ast.Stmt) -> None:
         self.loc = s.loc
@@ -251,8 +240,9 @@ class Compiler(ExprCompiler):
         other = s.other
         while isinstance(other, ast.If):  # else if chains stay flat
             self.loc = other.loc
-            # _charge(n) adds n to _ops and is true: the test's cost is paid when it runs
-            self.emit(f"elif _charge({max(op_count(other.cond), 1)}) and {self.cond(other.cond)}:")
+            # the test's cost is paid when it runs: the assignment's value is never 0
+            charge = self.costs.header(other).head
+            self.emit(f"elif (_ops := _ops + {charge}) and {self.cond(other.cond)}:")
             self.nested(other.then)
             other = other.other
         if other is not None:
@@ -264,48 +254,64 @@ class Compiler(ExprCompiler):
         self.block(s.stmts if isinstance(s, ast.Block) else [s])
         self.indent -= 1
 
-    def loop(self, cond_code: str, body: ast.Stmt, cost: int, ctx: _Loop) -> None:
-        """A loop; `cost` (its condition and step, per iteration) is charged at the top. The
-        time slice may end at the back edge, before the condition is tested again."""
-        self.emit(f"while {cond_code}:")
+    def loop(self, test: str, body: ast.Stmt, charges: LoopCharges, ctx: _Loop) -> None:
+        """A loop, tested by `test`. The time slice may end at the back edge, before the step
+        and the next test."""
+        if charges.entry:
+            self.emit(f"_ops += {charges.entry}")
+        self.emit(f"while {test}:")
         self.indent += 1
         self.context.append(ctx)
-        self.block(body.stmts if isinstance(body, ast.Block) else [body], first_extra=cost)
+        self.block(body.stmts if isinstance(body, ast.Block) else [body])
         self.context.pop()
         self.back_edge(ctx)
         self.indent -= 1
 
+    @staticmethod
+    def tested(cond_code: str, charges: LoopCharges) -> str:
+        """A loop's test with its charges: before it, when it fails, when it passes."""
+        code = cond_code
+        if charges.fail:
+            code = f"({code} or ((_ops := _ops + {charges.fail}) and False))"
+        if charges.passed:
+            code = f"({code} and (_ops := _ops + {charges.passed}))"
+        if charges.test.head:  # the assignment's value is never 0
+            code = f"((_ops := _ops + {charges.test.head}) and {code})"
+        return code
+
     def back_edge(self, ctx: _Loop) -> None:
+        self.emit("if _ops >= _slice: yield None")
         for code, loc in ctx.step:
             self.emit(code, loc)
-        self.emit("if _ops >= _slice: yield None")
         if ctx.do_cond is not None:
             self.emit(f"if not {ctx.do_cond}: break", ctx.do_loc)
 
     def s_While(self, s: ast.While) -> None:
-        self.loop(self.cond(s.cond), s.body, max(op_count(s.cond), 1), _Loop([]))
+        charges = self.costs.loop(s)
+        self.loop(self.tested(self.cond(s.cond), charges), s.body, charges, _Loop([]))
 
     def s_DoWhile(self, s: ast.DoWhile) -> None:
-        cond = self.cond(s.cond)
-        ctx = _Loop([], do_cond=cond, do_loc=s.cond.loc)
-        self.loop("True", s.body, max(op_count(s.cond), 1), ctx)
+        charges = self.costs.loop(s)
+        ctx = _Loop([], do_cond=self.tested(self.cond(s.cond), charges), do_loc=s.cond.loc)
+        self.loop("True", s.body, LoopCharges(charges.entry, Charge(0), 0, 0, Charge(0)), ctx)
 
     def s_For(self, s: ast.For) -> None:
         if isinstance(s.init, ast.DeclStmt):
             self.s_DeclStmt(s.init)
         elif s.init is not None:
             self.s_ExprStmt(ast.ExprStmt(s.init, loc=s.loc))
+        charges = self.costs.loop(s)
         step: list[tuple[str, Loc | None]] = []
         if s.step is not None:
             mark = len(self.lines)
+            if charges.step.head:
+                self.emit(f"_ops += {charges.step.head}", s.step.loc)
             self.stmt(ast.ExprStmt(s.step, loc=s.step.loc))  # located where the step is written
             step = [(code, loc) for _, code, loc in self.lines[mark:]]
             del self.lines[mark:]
             self.loc = s.loc
         cond = self.cond(s.cond) if s.cond is not None else "True"
-        cost = max(op_count(s.cond), 1) if s.cond is not None else 0
-        cost += max(op_count(s.step), 1) if s.step is not None else 0
-        self.loop(cond, s.body, cost, _Loop(step))
+        self.loop(self.tested(cond, charges), s.body, charges, _Loop(step))
 
     def s_Switch(self, s: ast.Switch) -> None:
         """`switch` as a one-pass loop: the first case to run is looked up by value, and each
@@ -369,6 +375,15 @@ class Compiler(ExprCompiler):
             return
         value = self.expr(s.value)
         self.emit(f"return {self.conv(value, self.func.ret)}")
+
+
+def _flat(stmts: tuple[ast.Stmt, ...] | list[ast.Stmt]) -> list[ast.Stmt]:
+    """Statements with each nested `{ }` opened: scopes are resolved, so a block is only its
+    statements."""
+    out: list[ast.Stmt] = []
+    for s in stmts:
+        out += _flat(s.stmts) if isinstance(s, ast.Block) else [s]
+    return out
 
 
 def compile_program(analysis: Analysis, filename: str, float32: bool = True) -> Compiled:

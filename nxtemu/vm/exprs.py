@@ -23,6 +23,7 @@ from nxtemu.lang.types import (
     FLOAT, INT16, ArrayType, BoolType, FloatType, IntType, PointerType, StringType,
     StructType, Type, arithmetic_result, is_integer,
 )
+from nxtemu.vm.costs import Conditional
 from nxtemu.vm.memset import layout
 from nxtemu.vm.values import STRING_CAPACITY
 
@@ -98,6 +99,7 @@ class ExprCompiler(ConstEvaluator):
     result: Analysis
     func: FuncInfo | None
     written_globals: set[str]
+    conditionals: dict[int, Conditional]  # by node id: && || ?: charged as lower's `if`s
 
     def temp(self) -> str: ...
 
@@ -106,7 +108,8 @@ class ExprCompiler(ConstEvaluator):
         t = self.result.types[id(e)]
         if not self.has_effects(e) and not isinstance(e, (ast.StringLit, ast.Name)):
             value = self.const_value(e)
-            if value is not None and not isinstance(t, (StringType, PointerType)):
+            if value is not None and not isinstance(t, (StringType, PointerType)) and not (
+                    self.conditionals and self.charged(e)):
                 return CE(literal(self.as_type(value, t)), t)
         return getattr(self, "x_" + type(e).__name__)(e, t)
 
@@ -120,10 +123,26 @@ class ExprCompiler(ConstEvaluator):
     def exact(self, ce: CE) -> str:
         return ce.code if ce.exact else wrap_code(ce.code, ce.type)
 
+    def charged(self, e: ast.Node) -> bool:
+        """Whether `e` holds an operator charged as an `if`, whose code must run to charge it."""
+        return id(e) in self.conditionals or any(self.charged(c) for c in e.children())
+
+    @staticmethod
+    def charge(n: int, code: str) -> str:
+        """`code`, n operations charged before it (the assignment's value is never 0)."""
+        return f"((_ops := _ops + {n}) and {code})" if n else code
+
+    def charge_after(self, e: ast.Expr, code: str) -> str:
+        c = self.conditionals.get(id(e))
+        return f"_after({c.after}, {code})" if c is not None and c.after else code
+
     def cond(self, e: ast.Expr) -> str:
         """Python code for the truth value of `e` (no need to build a 0/1 int)."""
         if isinstance(e, ast.Binary) and e.op in ("&&", "||"):
-            return f"({self.cond(e.left)} {'and' if e.op == '&&' else 'or'} {self.cond(e.right)})"
+            c = self.conditionals.get(id(e))
+            right = self.charge(c.then if c else 0, self.cond(e.right))
+            code = f"({self.cond(e.left)} {'and' if e.op == '&&' else 'or'} {right})"
+            return self.charge_after(e, code)
         if isinstance(e, ast.Unary) and e.op == "!":
             return f"(not {self.cond(e.operand)})"
         if isinstance(e, ast.Binary) and e.op in COMPARE:
@@ -253,8 +272,10 @@ class ExprCompiler(ConstEvaluator):
         return f"({self.exact(a)} {e.op} {self.exact(b)})"
 
     def x_Ternary(self, e: ast.Ternary, t: Type) -> CE:
-        a, b = self.expr(e.then), self.expr(e.other)
-        return CE(f"({self.conv(a, t)} if {self.cond(e.cond)} else {self.conv(b, t)})", t)
+        c = self.conditionals.get(id(e))
+        a = self.charge(c.then if c else 0, self.conv(self.expr(e.then), t))
+        b = self.charge(c.other if c else 0, self.conv(self.expr(e.other), t))
+        return CE(self.charge_after(e, f"({a} if {self.cond(e.cond)} else {b})"), t)
 
     def x_Cast(self, e: ast.Cast, t: Type) -> CE:
         return CE(self.conv(self.expr(e.operand), t), t)
