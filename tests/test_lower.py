@@ -416,3 +416,23 @@ def test_atan2_agrees_with_math_atan2() -> None:
     assert atan2(0.0, -1.0) == f32(math.pi) and atan2(2.0, 0.0) == f32(math.pi / 2)
     assert atan2(-2.0, 0.0) == -f32(math.pi / 2)
     assert worst > 0  # float32 rounding shows: the comparison is not vacuous
+
+
+OUT_OF_RANGE = {
+    "element": "int a[2]; task main() { int i = 5; a[i] = f() * 2 + 1; }",
+    "nested": "int b[2][3]; task main() { int i = 1; int j = 3; b[i][j] = f() * 2 + 1; }",
+    "struct_member": "typedef struct { int v[2]; } S; S s[2];\n"
+                     "task main() { int i = 1; int j = -1; s[i].v[j] = f() * 2 + 1; }",
+    "device": "task main() { int m = 4; motor[m] = f() * 2 + 1; }",
+    "in_an_expression": "int a[2]; int x; task main() { int i = 2; x = (a[i] = f() * 2) + 1; }",
+}
+
+
+@pytest.mark.parametrize("name", OUT_OF_RANGE)
+def test_an_index_out_of_range_stops_after_the_value_as_the_lowered_program_does(
+        name: str) -> None:
+    # lowered, the value is computed into temporaries before the store that checks the index
+    text = 'int calls = 0;\nint f() { calls++; writeDebugStreamLine("f"); return 1; }\n'
+    result = assert_same_run(text + OUT_OF_RANGE[name], name + ".c", 1)
+    assert result.status == "runtime_error" and result.debug_stream == ["f"]
+    assert "out of range" in result.error["message"]

@@ -337,7 +337,8 @@ class ExprCompiler(ConstEvaluator):
         if e.op == "=" and isinstance(t, StructType):  # in place: references to it stay valid
             return f"_assign({self.expr(e.target).code}, {self.expr(e.value).code})"
         if e.op == "=":
-            return self.store(e.target, lambda old: self.conv(self.expr(e.value), t), as_expr)
+            return self.store(e.target, lambda old: self.conv(self.expr(e.value), t), as_expr,
+                              plain=True)
         op = e.op[:-1]
 
         def update(old: str) -> str:
@@ -360,16 +361,26 @@ class ExprCompiler(ConstEvaluator):
 
         return self.store(e.target, update, as_expr, post=as_expr and not e.prefix)
 
-    def store(self, target: ast.Expr, update, as_expr: bool, post: bool = False) -> str:
+    def store(self, target: ast.Expr, update, as_expr: bool, post: bool = False,
+              plain: bool = False) -> str:
         """Code storing `update(old_value_code)` into `target`: a statement, or when `as_expr`
-        an expression whose value is the new value (the old one when `post`)."""
+        an expression whose value is the new value (the old one when `post`). A `plain` store
+        (`=`, which does not read the old value) checks its indexes when it writes, after the
+        value is computed, as an indexed store does; the indexes themselves are read first."""
         device = None
         if isinstance(target, ast.Name):
             device = self.result.devices.get(id(target))
         elif isinstance(target, ast.Index) and isinstance(target.base, ast.Name):
             device = self.result.devices.get(id(target.base))
         if device is not None:
+            if plain and isinstance(target, ast.Index):
+                return self.store_device_late(target, device, update(None), as_expr)
             return self.store_device(target, device, update, as_expr, post)
+        if plain and isinstance(target, ast.Index) and self.late_checked(target):
+            setup: list[tuple[str, str]] = []
+            c, k = self.late_ref(target, setup)
+            return self.late_store(setup, update(None), as_expr,
+                                   lambda v: f"{c}[{k}] = {v}", lambda v: f"_set({c}, {k}, {v})")
         if isinstance(target, ast.Name):
             sym = self.result.symbols[id(target)]
             if not sym.ref and not sym.cell:
@@ -413,6 +424,62 @@ class ExprCompiler(ConstEvaluator):
         if not as_expr:
             return f"_wr_{device.impl}({ix}, {new})"
         return f"_setd(_wr_{device.impl}, {ix}, {new}, {old if post else 'None'})"
+
+    def late_checked(self, target: ast.Index) -> bool:
+        """Whether the place can be checked as it is written (not a string's character)."""
+        return not isinstance(self.result.types[id(target.base)], StringType)
+
+    def late_ref(self, target: ast.Index, setup: list[tuple[str, str]]) -> tuple[str, str]:
+        """(container, key) of an element written by a plain store: each index that is not a
+        constant is read into a temporary of `setup`, and checked where the code is evaluated."""
+        base_type = self.result.types[id(target.base)]
+        c = self.late_container(target.base, setup)
+        size = base_type.size if isinstance(base_type, ArrayType) else None
+        code = self.exact(self.expr(target.index))
+        folded = self.const_value(target.index) if not self.has_effects(target.index) else None
+        if isinstance(folded, int):
+            if size is not None and 0 <= folded < size:
+                return c, code
+        else:
+            setup.append((self.temp(), code))
+            code = setup[-1][0]
+        limit = str(size) if size is not None else f"len({c})"
+        return c, f"({code} if 0 <= {code} < {limit} else _oob({code}, {limit}))"
+
+    def late_container(self, e: ast.Expr, setup: list[tuple[str, str]]) -> str:
+        if isinstance(e, ast.Index) and self.late_checked(e) and not (
+                isinstance(e.base, ast.Name) and id(e.base) in self.result.devices):
+            c, k = self.late_ref(e, setup)
+            return f"{c}[{k}]"
+        if isinstance(e, ast.Member) and not e.arrow:
+            base_type = self.result.types[id(e.base)]
+            return f"{self.late_container(e.base, setup)}[{base_type.field_index(e.name)}]"
+        return self.expr(e).code
+
+    def late_store(self, setup: list[tuple[str, str]], value: str, as_expr: bool,
+                   statement, expression) -> str:
+        """The temporaries of `setup`, then the value, then the write (`statement(value)` or
+        `expression(value)`), which checks the indexes."""
+        if not as_expr:
+            return "; ".join([f"{name} = {code}" for name, code in setup] + [statement(value)])
+        v = self.temp()
+        prefix = "".join(f"({name} := {code}), " for name, code in setup)
+        return f"({prefix}({v} := {value}), {expression(v)})[-1]"
+
+    def store_device_late(self, target: ast.Index, device, value: str, as_expr: bool) -> str:
+        index = self.temp()
+        raw = self.exact(self.expr(target.index))
+        folded = self.const_value(target.index) if not self.has_effects(target.index) else None
+        if isinstance(folded, int) and 0 <= folded < device.size:
+            if not as_expr:
+                return f"_wr_{device.impl}({raw}, {value})"
+            return f"_setd(_wr_{device.impl}, {raw}, {value}, None)"
+        v = self.temp()
+        write = f"_wr_{device.impl}(_ix({index}, {device.size}), {v})"
+        if not as_expr:
+            return f"{index} = {raw}; {v} = {value}; {write}"
+        return (f"(({index} := {raw}), ({v} := {value}), "
+                f"_setd(_wr_{device.impl}, _ix({index}, {device.size}), {v}, None))[-1]")
 
     def ref(self, target: ast.Expr) -> tuple[str, str]:
         """A (container, key) pair through which `target` can be read and written."""
