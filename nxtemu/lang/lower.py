@@ -30,6 +30,7 @@ from nxtemu.lang import ast
 from nxtemu.lang import builtins as bi
 from nxtemu.lang.analysis import analyse
 from nxtemu.lang.atan2 import SUPPORT_FUNCTIONS, support_comments, support_function
+from nxtemu.lang.defines import write_back_defines
 from nxtemu.lang.dialect import breaks_rule, violates
 from nxtemu.lang.lower_expr import ExprLowerer
 from nxtemu.lang.parser import parse
@@ -42,11 +43,12 @@ _TRUE = ast.BoolLit(True)
 _T = TypeVar("_T")
 
 
-def lower_program(program: ast.Program, analysis: Analysis) -> ast.Program:
+def lower_program(program: ast.Program, analysis: Analysis,
+                  reserved: frozenset[str] = frozenset()) -> ast.Program:
     """`program` rewritten so that it passes robotc2: one operator per statement, and the
     functions robotc2 lacks added (add_support_functions). `analysis` is of `program` (in
-    robotc4 when it calls atan2 or tan)."""
-    names = program_names(program)
+    robotc4 when it calls atan2 or tan); temporaries are named apart from `reserved` too."""
+    names = program_names(program) | reserved
     support = {id(support_function(name)) for name in SUPPORT_FUNCTIONS}
     items = []
     for item in add_support_functions(program, analysis).items:
@@ -73,12 +75,20 @@ def add_support_functions(program: ast.Program, analysis: Analysis) -> ast.Progr
 
 
 def lower_text(pre: Preprocessed, filename: str) -> str:
-    """The preprocessed program lowered and printed, its comments kept (what `nxtemu lower`
-    writes). Raises NxtError when the program is not valid ROBOTC 4.x."""
+    """The preprocessed program lowered and printed, its comments and lasting `#define`s kept
+    (what `nxtemu lower` writes). Raises NxtError when the program is not valid ROBOTC 4.x."""
     tree = parse(pre.text, filename, locate=pre.locate, source_line=pre.source_line,
                  pragmas=pre.pragmas)
-    lowered = lower_program(tree, analyse(tree, "robotc4", source_line=pre.source_line))
-    return print_program(lowered, pre.comments + support_comments(lowered))
+    analysis = analyse(tree, "robotc4", source_line=pre.source_line)
+    lowered = lower_program(tree, analysis, frozenset(d.name for d in pre.defines))
+    lowered, defines = write_back_defines(lowered, pre)
+    comments = list(pre.comments)
+    for i, (loc, text) in enumerate(defines):  # a comment on a #define line stays on it
+        trailing = [c for c in comments if c[0].file == loc.file and c[0].line == loc.line]
+        for c in trailing:
+            comments.remove(c)
+        defines[i] = (loc, "  ".join([text] + [c[1] for c in trailing]))
+    return print_program(lowered, [*comments, *defines, *support_comments(lowered)])
 
 
 def lower_statement(s: ast.Stmt, analysis: Analysis, names: frozenset[str]) -> list[ast.Stmt]:

@@ -57,14 +57,26 @@ class _LineMap(NamedTuple):
     segs: list[tuple[Loc, bool]]  # where it begins in a source; True: made by the macro used there
 
 
+@dataclass(frozen=True)
+class Define:
+    """An object-like `#define` of the main file that holds for the whole program (defined once,
+    never undefined): what `nxtemu lower` writes back."""
+
+    loc: Loc
+    name: str
+    body: str  # its replacement tokens, one space where the definition has white space
+    text: str  # the directive as written, comments left out
+
+
 @dataclass
 class Preprocessed:
-    """A preprocessed program, its `#pragma config` lines, the main file's comments, and the map
-    from the text back to the files it came from."""
+    """A preprocessed program, its `#pragma config` lines, the main file's comments and lasting
+    `#define`s, and the map from the text back to the files it came from."""
 
     text: str
     pragmas: tuple[ast.Pragma, ...]
     comments: tuple[tuple[Loc, str], ...]
+    defines: tuple[Define, ...] = ()
     _lines: tuple[_LineMap, ...] = field(default=(), repr=False)
     _sources: dict[str, list[str]] = field(default_factory=dict, repr=False)
     _file: str = field(default="", repr=False)
@@ -101,6 +113,7 @@ def preprocess(
         text="".join(line + "\n" for line in proc.out.lines),
         pragmas=tuple(proc.pragmas),
         comments=tuple(proc.comments),
+        defines=tuple(d for d in proc.defines if proc.definitions[d.name] == 1),
         _lines=tuple(proc.out.maps),
         _sources=proc.sources,
         _file=filename,
@@ -221,6 +234,8 @@ class _Processor:
         self.include_dirs = tuple(include_dirs)
         self.pragmas: list[ast.Pragma] = []
         self.comments: list[tuple[Loc, str]] = []
+        self.defines: list[Define] = []  # the main file's object-like macros
+        self.definitions: dict[str, int] = {}  # by name: how often defined or undefined
         self.sources: dict[str, list[str]] = {}
         self.out = _Output()
 
@@ -286,10 +301,15 @@ class _Processor:
             after = toks[next(i for i, t in enumerate(toks) if t is words[1]) + 1 :]
             macro = parse_define(after, loc)
             self.macros[macro.name] = macro
+            self.definitions[macro.name] = self.definitions.get(macro.name, 0) + 1
+            if depth == 0 and macro.params is None:
+                body = "".join(t.text for t in macro.body)
+                self.defines.append(Define(loc, macro.name, body, text.strip()))
         elif name == "undef":
             if not args or args[0].kind != "ident":
                 raise PreprocessError("#undef needs a macro name", loc)
             self.macros.pop(args[0].text, None)
+            self.definitions[args[0].text] = self.definitions.get(args[0].text, 0) + 2
         elif name == "include":
             self._include(text, file, depth, loc)
         elif name == "pragma":
