@@ -29,7 +29,8 @@ LITERALS = {
 }
 
 PRELUDE = """\
-int ia = 5, ib = -3, calls = 0, n1, n2, n3, arr[4] = {1, 2, 3, 4};
+int ia = 5, ib = -3, calls = 0, n1, n2, n3, m1, m2, m3, arr[4] = {1, 2, 3, 4};
+bool done = false;
 long la = 40000;
 float fa = 1.5, fb = -0.25;
 char ch = 'z';
@@ -140,7 +141,8 @@ def _expr(draw, depth: int, want: str | None = None) -> tuple[str, str]:
     return f"arr[({a}) & 3]", "int"
 
 
-def _statement(draw, depth: int, level: int, in_loop: bool, names: list[int]) -> list[str]:
+def _statement(draw, depth: int, level: int, in_loop: bool, names: list[int],
+               counters: str = "n") -> list[str]:
     pad = "    " * level
     choice = draw(_ints(0, 11 if depth > 0 else 4))
     if choice <= 1:
@@ -161,8 +163,8 @@ def _statement(draw, depth: int, level: int, in_loop: bool, names: list[int]) ->
         if in_loop and draw(_BOOLS):
             return [f"{pad}if ({_expr(draw, 2)[0]}) {draw(_one_of(('continue', 'break')))};"]
         return [f"{pad}{_expr(draw, 3)[0]};"]
-    inner = lambda loop: _block(draw, depth - 1, level + 1, loop, names)  # noqa: E731
-    counter = f"n{min(level, 3)}"
+    inner = lambda loop: _block(draw, depth - 1, level + 1, loop, names, counters)  # noqa: E731
+    counter = f"{counters}{min(level, 3)}"
     cond = _expr(draw, 3)[0]
     if choice <= 6:
         lines = [f"{pad}if ({cond}) {{", *inner(in_loop)]
@@ -183,15 +185,18 @@ def _statement(draw, depth: int, level: int, in_loop: bool, names: list[int]) ->
                 f"{pad}}} while ({counter} < 3 && {cond});"]
     lines = [f"{pad}switch ({_expr(draw, 2, 'int')[0]} & 3) {{"]
     for label in ("case 0:", "case 1:", "default:"):
-        lines += [f"{pad}    {label}", *_block(draw, depth - 1, level + 2, in_loop, names)]
+        lines += [f"{pad}    {label}",
+                  *_block(draw, depth - 1, level + 2, in_loop, names, counters)]
         if draw(_BOOLS):
             lines.append(f"{pad}        break;")
     return lines + [f"{pad}}}"]
 
 
-def _block(draw, depth: int, level: int, in_loop: bool, names: list[int]) -> list[str]:
+def _block(draw, depth: int, level: int, in_loop: bool, names: list[int],
+           counters: str = "n") -> list[str]:
     count = draw(_ints(1, 3))
-    return [line for _ in range(count) for line in _statement(draw, depth, level, in_loop, names)]
+    return [line for _ in range(count)
+            for line in _statement(draw, depth, level, in_loop, names, counters)]
 
 
 @st.composite
@@ -199,3 +204,14 @@ def main_tasks(draw) -> str:
     """`task main()` of a program whose globals and helpers are PRELUDE."""
     body = _block(draw, 2, 1, False, [0])
     return "task main()\n{\n" + "\n".join(body) + "\n" + EPILOGUE
+
+
+@st.composite
+def two_tasks(draw) -> str:
+    """`task other()` and a `task main()` that starts it, runs alongside it on the same globals
+    (each with its own loop counters) and waits for it; time slices interleave them."""
+    other = _block(draw, 2, 1, False, [0], counters="m")
+    body = _block(draw, 2, 1, False, [0])
+    return ("task other()\n{\n" + "\n".join(other) + "\n    done = true;\n}\n\n"
+            "task main()\n{\n    StartTask(other);\n" + "\n".join(body)
+            + "\n    while (!done) {\n    }\n" + EPILOGUE)

@@ -76,3 +76,21 @@ def test_a_device_read_before_a_short_circuit_is_kept_from_before_it() -> None:
     assert "long _t1 = nSysTime;" in lowered
     # x = 3 (read after `long _t1 = nSysTime; bool _t2 = yes; if`, 3 operations) + (5 > 3)
     assert ops(text, options=MS_PER_OP)[1] == ops(lowered, "robotc2", options=MS_PER_OP)[1] == ["4"]
+
+
+def test_a_long_short_circuit_chain_compiles() -> None:
+    # each `||` charged as lower's `if` costs one bracket of Python's nesting, as before
+    cond = " || ".join(f"a == {k}" for k in range(190))
+    text = f'int a = 3; task main() {{ if ({cond}) writeDebugStreamLine("yes"); }}'
+    assert ops(text)[1] == ["yes"]
+
+
+def test_an_index_with_a_constant_short_circuit_is_charged_before_the_value() -> None:
+    # `true ? 1 : ia` is a constant, but lowered it is an `if` that runs before the value:
+    # the index must be computed (and charged) first, not folded into the store
+    text = ("int arr[4]; int ia = 0; long seen; task main() { "
+            "arr[(true ? 1 : ia) & 3] = (seen = nSysTime) * 2 + 1; "
+            'writeDebugStreamLine("%d", seen); }')
+    lowered = lower_text(preprocess(text, "p.c"), "p.c")
+    assert "if (true) {" in lowered
+    assert ops(text, options=MS_PER_OP) == ops(lowered, "robotc2", options=MS_PER_OP)

@@ -82,3 +82,32 @@ def test_the_defines_kept_mean_what_the_expansion_means(path: str) -> None:
     kept = [line for line in text.splitlines() if line.startswith("#define") and "(" not in
             line.split()[1]]
     assert all(line.split("//")[0].strip() in out for line in kept)
+
+
+def test_a_macro_that_is_not_one_operand_is_written_out_where_brackets_hold_it() -> None:
+    # `(SUM) * 3` written `SUM * 3` would be 1 + 2 * 3: outside statements (initialisers of
+    # globals and statics, array sizes) lowering does not split, so the name must not come back
+    text = ("#define SUM 1 + 2\nint g = (SUM) * 3;\nint arr[(SUM) * 2];\n"
+            "task main() { static int s = 10 - (SUM); int n = SUM; }\n")
+    out = lowered(text)
+    assert "int g = (1 + 2) * 3;" in out and "int arr[(1 + 2) * 2];" in out
+    assert "static int s = 10 - (1 + 2);" in out and "int n = 1 + 2;" in out
+    assert parsed(out, "out.c") == parsed(text, "p.c")
+
+
+def test_a_macro_does_not_reach_the_functions_lower_adds() -> None:
+    # the Algorithm 2 atan2 uses PI and locals such as `half`: a program's own PI (or half)
+    # must not change it, so such macros are expanded and their lines left out
+    text = ("#define PI 3.0\n#define half 2\nfloat r;\n"
+            "task main() { r = atan2(1.0, -1.0) + PI * half; }\n")
+    out = lowered(text)
+    assert "#define PI" not in out and "#define half" not in out
+    assert "3.0 * 2" in out and "float half = PI / 2;" in out
+
+
+def test_a_define_inside_a_function_is_expanded() -> None:
+    # lower moves a do-while's condition to the top of the loop, above the line
+    text = ("int x = 0, y = 1;\ntask main() {\n    do { x++;\n#define K 5\n"
+            "    } while (x < K && y);\n}\n")
+    out = lowered(text)
+    assert "#define K" not in out and "bool _t2 = x < 5;" in out

@@ -23,7 +23,7 @@ import struct
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from lowergen import PRELUDE, main_tasks
+from lowergen import PRELUDE, main_tasks, two_tasks
 from nxtemu.api import Program, RunResult, load_source, run_program
 from nxtemu.errors import NxtError
 from nxtemu.lang import ast
@@ -378,6 +378,22 @@ def test_random_programs_run_the_same_lowered(main: str) -> None:
         expected, original)
 
 
+# two tasks switch at loop back edges once 7 operations have run: every operation counts
+INTERLEAVED = SchedulerOptions(op_cost_ns=1_000_000, slice_ops=7)
+
+
+@settings(RANDOM, max_examples=300)
+@given(two_tasks())
+def test_random_programs_of_two_tasks_interleave_the_same_lowered(main: str) -> None:
+    tree = ast.Program(_prelude() + parse(main, "random.c").items)
+    original = _compiled(tree, "robotc4")
+    low = _compiled(lower_program(tree, original.analysis), "robotc2")
+    expected = run(original, RANDOM_LIMIT_S, trace=False, options=INTERLEAVED)
+    assert expected.error is None and expected.status == "finished"
+    assert outcome(run(low, RANDOM_LIMIT_S, trace=False, options=INTERLEAVED), low) == outcome(
+        expected, original)
+
+
 @settings(RANDOM, max_examples=200)
 @given(main_tasks())
 def test_lowered_random_programs_print_and_parse_back(main: str) -> None:
@@ -423,6 +439,8 @@ OUT_OF_RANGE = {
     "nested": "int b[2][3]; task main() { int i = 1; int j = 3; b[i][j] = f() * 2 + 1; }",
     "struct_member": "typedef struct { int v[2]; } S; S s[2];\n"
                      "task main() { int i = 1; int j = -1; s[i].v[j] = f() * 2 + 1; }",
+    "member_of_element": "typedef struct { int x; int y; } P; P pts[3];\n"
+                         "task main() { int i = 5; pts[i].x = f() * 2 + 1; }",
     "device": "task main() { int m = 4; motor[m] = f() * 2 + 1; }",
     "in_an_expression": "int a[2]; int x; task main() { int i = 2; x = (a[i] = f() * 2) + 1; }",
 }

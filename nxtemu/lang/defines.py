@@ -23,15 +23,23 @@ _IDENT = re.compile(r"[A-Za-z_]\w*")
 _TOKEN = re.compile(r"\"(?:\\.|[^\"\\])*\"|'(?:\\.|[^'\\])*'|\.?\d[\w.]*|[A-Za-z_]\w*")
 
 
-def write_back_defines(program: ast.Program, pre: Preprocessed
+def write_back_defines(program: ast.Program, pre: Preprocessed,
+                       avoid: frozenset[str] = frozenset()
                        ) -> tuple[ast.Program, list[tuple[Loc, str]]]:
     """`program` with the expressions of macro uses written as the macros' names, and the
-    `#define` lines to print with the comments, where they were written."""
-    kept = {d.name: d for d in pre.defines}
+    `#define` lines to print with the comments, where they were written. Left out (expanded):
+    macros named in `avoid` (the names of code lowering added, which a macro would change) and
+    those defined inside a function, whose statements lowering may move above the line."""
+    inside = [_lines(item) for item in program.items
+              if isinstance(item, (ast.FuncDef, ast.TaskDef)) and item.loc is not None]
+    lasting = [d for d in pre.defines if d.name not in avoid and not any(
+        first <= d.loc.line <= last for first, last in inside)]
+    kept = {d.name: d for d in lasting}
     bodies = {name: _expression(name, kept) for name in kept}
-    bodies = {name: e for name, e in bodies.items() if e is not None}
+    bodies = {name: e for name, e in bodies.items() if e is not None and _whole(e, kept[name])}
+    lines = [(d.loc, d.text) for d in lasting]
     if not bodies:
-        return program, [(d.loc, d.text) for d in pre.defines]
+        return program, lines
 
     def macro_at(loc: Loc | None) -> str | None:
         line = pre.source_line(loc) if loc is not None else None
@@ -46,7 +54,42 @@ def write_back_defines(program: ast.Program, pre: Preprocessed
                     return ast.Name(name, loc=node.loc)
             return super().visit(node)
 
-    return Names().visit(program), [(d.loc, d.text) for d in pre.defines]
+    return Names().visit(program), lines
+
+
+def _lines(item: ast.Node) -> tuple[int, int]:
+    """The first and last line of a top-level item of the main file."""
+    last = item.loc.line
+    stack = [item]
+    while stack:
+        node = stack.pop()
+        if node.loc is not None and node.loc.file == item.loc.file:
+            last = max(last, node.loc.line)
+        stack.extend(node.children())
+    return item.loc.line, last
+
+
+def _whole(e: ast.Expr, define: Define) -> bool:
+    """Whether the macro's name can stand where its expression is, whatever the operators
+    around it: a bracketed body, or a literal, a name, a call, an element, a member, or a
+    negative number."""
+    body = define.body
+    if body.startswith("(") and _closing(body) == len(body) - 1:
+        return True
+    if isinstance(e, ast.Unary) and e.op == "-":
+        e = e.operand
+    return isinstance(e, (ast.IntLit, ast.FloatLit, ast.StringLit, ast.CharLit, ast.BoolLit,
+                          ast.Name, ast.Call, ast.Index, ast.Member))
+
+
+def _closing(text: str) -> int:
+    """Where the bracket that opens `text` closes (-1 if it does not)."""
+    depth = 0
+    for i, c in enumerate(text):
+        depth += {"(": 1, ")": -1}.get(c, 0)
+        if depth == 0:
+            return i
+    return -1
 
 
 def _expression(name: str, kept: dict[str, Define]) -> ast.Expr | None:

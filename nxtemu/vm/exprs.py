@@ -106,10 +106,9 @@ class ExprCompiler(ConstEvaluator):
     # entry points -----------------------------------------------------------------------------
     def expr(self, e: ast.Expr) -> CE:
         t = self.result.types[id(e)]
-        if not self.has_effects(e) and not isinstance(e, (ast.StringLit, ast.Name)):
-            value = self.const_value(e)
-            if value is not None and not isinstance(t, (StringType, PointerType)) and not (
-                    self.conditionals and self.charged(e)):
+        if not isinstance(e, (ast.StringLit, ast.Name)):
+            value = self.constant(e)
+            if value is not None and not isinstance(t, (StringType, PointerType)):
                 return CE(literal(self.as_type(value, t)), t)
         return getattr(self, "x_" + type(e).__name__)(e, t)
 
@@ -129,20 +128,22 @@ class ExprCompiler(ConstEvaluator):
 
     @staticmethod
     def charge(n: int, code: str) -> str:
-        """`code`, n operations charged before it (the assignment's value is never 0)."""
-        return f"((_ops := _ops + {n}) and {code})" if n else code
+        """`code`, n operations charged before it (the assignment's value is never 0), as an
+        operand of `and` or `or`."""
+        return f"(_ops := _ops + {n}) and {code}" if n else code
 
     def charge_after(self, e: ast.Expr, code: str) -> str:
+        """`code` in brackets: a call that charges when its value is known, if that costs."""
         c = self.conditionals.get(id(e))
-        return f"_after({c.after}, {code})" if c is not None and c.after else code
+        return f"_after({c.after}, {code})" if c is not None and c.after else f"({code})"
 
     def cond(self, e: ast.Expr) -> str:
         """Python code for the truth value of `e` (no need to build a 0/1 int)."""
         if isinstance(e, ast.Binary) and e.op in ("&&", "||"):
             c = self.conditionals.get(id(e))
             right = self.charge(c.then if c else 0, self.cond(e.right))
-            code = f"({self.cond(e.left)} {'and' if e.op == '&&' else 'or'} {right})"
-            return self.charge_after(e, code)
+            # one bracket a level, as Python limits how deeply they nest
+            return self.charge_after(e, f"{self.cond(e.left)} {'and' if e.op == '&&' else 'or'} {right}")
         if isinstance(e, ast.Unary) and e.op == "!":
             return f"(not {self.cond(e.operand)})"
         if isinstance(e, ast.Binary) and e.op in COMPARE:
@@ -275,7 +276,7 @@ class ExprCompiler(ConstEvaluator):
         c = self.conditionals.get(id(e))
         a = self.charge(c.then if c else 0, self.conv(self.expr(e.then), t))
         b = self.charge(c.other if c else 0, self.conv(self.expr(e.other), t))
-        return CE(self.charge_after(e, f"({a} if {self.cond(e.cond)} else {b})"), t)
+        return CE(self.charge_after(e, f"({a}) if {self.cond(e.cond)} else ({b})"), t)
 
     def x_Cast(self, e: ast.Cast, t: Type) -> CE:
         return CE(self.conv(self.expr(e.operand), t), t)
@@ -303,7 +304,7 @@ class ExprCompiler(ConstEvaluator):
         size = array.size if isinstance(array, ArrayType) else None
         ce = self.expr(index)
         code = self.exact(ce)
-        folded = self.const_value(index) if not self.has_effects(index) else None
+        folded = self.constant(index)
         if size is not None and isinstance(folded, int) and 0 <= folded < size:
             return code
         limit = str(size) if size is not None else f"len({base_code})"
@@ -376,7 +377,7 @@ class ExprCompiler(ConstEvaluator):
             if plain and isinstance(target, ast.Index):
                 return self.store_device_late(target, device, update(None), as_expr)
             return self.store_device(target, device, update, as_expr, post)
-        if plain and isinstance(target, ast.Index) and self.late_checked(target):
+        if plain and self.late_checked(target):
             setup: list[tuple[str, str]] = []
             c, k = self.late_ref(target, setup)
             return self.late_store(setup, update(None), as_expr,
@@ -425,18 +426,33 @@ class ExprCompiler(ConstEvaluator):
             return f"_wr_{device.impl}({ix}, {new})"
         return f"_setd(_wr_{device.impl}, {ix}, {new}, {old if post else 'None'})"
 
-    def late_checked(self, target: ast.Index) -> bool:
-        """Whether the place can be checked as it is written (not a string's character)."""
-        return not isinstance(self.result.types[id(target.base)], StringType)
+    def constant(self, e: ast.Expr) -> int | float | bool | None:
+        """The value of `e` when it is a constant that code need not compute: not one with side
+        effects, or with an operator charged as an `if` (whose code charges the CPU time)."""
+        if self.has_effects(e) or self.conditionals and self.charged(e):
+            return None
+        return self.const_value(e)
 
-    def late_ref(self, target: ast.Index, setup: list[tuple[str, str]]) -> tuple[str, str]:
+    def late_checked(self, target: ast.Expr) -> bool:
+        """Whether the place is an array element or a member (of a struct that is not reached
+        through a pointer), which a plain store checks as it writes; not a string's character."""
+        if isinstance(target, ast.Member):
+            return not target.arrow
+        return isinstance(target, ast.Index) and not isinstance(
+            self.result.types[id(target.base)], StringType)
+
+    def late_ref(self, target: ast.Index | ast.Member, setup: list[tuple[str, str]]
+                 ) -> tuple[str, str]:
         """(container, key) of an element written by a plain store: each index that is not a
         constant is read into a temporary of `setup`, and checked where the code is evaluated."""
         base_type = self.result.types[id(target.base)]
+        if isinstance(target, ast.Member):
+            assert isinstance(base_type, StructType)
+            return self.late_container(target.base, setup), str(base_type.field_index(target.name))
         c = self.late_container(target.base, setup)
         size = base_type.size if isinstance(base_type, ArrayType) else None
         code = self.exact(self.expr(target.index))
-        folded = self.const_value(target.index) if not self.has_effects(target.index) else None
+        folded = self.constant(target.index)
         if isinstance(folded, int):
             if size is not None and 0 <= folded < size:
                 return c, code
@@ -447,13 +463,11 @@ class ExprCompiler(ConstEvaluator):
         return c, f"({code} if 0 <= {code} < {limit} else _oob({code}, {limit}))"
 
     def late_container(self, e: ast.Expr, setup: list[tuple[str, str]]) -> str:
-        if isinstance(e, ast.Index) and self.late_checked(e) and not (
-                isinstance(e.base, ast.Name) and id(e.base) in self.result.devices):
+        if self.late_checked(e) and not (
+                isinstance(e, ast.Index) and isinstance(e.base, ast.Name)
+                and id(e.base) in self.result.devices):
             c, k = self.late_ref(e, setup)
             return f"{c}[{k}]"
-        if isinstance(e, ast.Member) and not e.arrow:
-            base_type = self.result.types[id(e.base)]
-            return f"{self.late_container(e.base, setup)}[{base_type.field_index(e.name)}]"
         return self.expr(e).code
 
     def late_store(self, setup: list[tuple[str, str]], value: str, as_expr: bool,
@@ -469,7 +483,7 @@ class ExprCompiler(ConstEvaluator):
     def store_device_late(self, target: ast.Index, device, value: str, as_expr: bool) -> str:
         index = self.temp()
         raw = self.exact(self.expr(target.index))
-        folded = self.const_value(target.index) if not self.has_effects(target.index) else None
+        folded = self.constant(target.index)
         if isinstance(folded, int) and 0 <= folded < device.size:
             if not as_expr:
                 return f"_wr_{device.impl}({raw}, {value})"
