@@ -157,7 +157,8 @@ def _statement(draw, depth: int, level: int, in_loop: bool, names: list[int],
         names[0] += 1
         kind = draw(_one_of(("int", "long", "float", "bool")))
         value = _expr(draw, 3, "int" if kind != "float" else None)[0]
-        return [f"{pad}{kind} v{names[0]} = {value};",
+        const = "const " if draw(_BOOLS) else ""
+        return [f"{pad}{const}{kind} v{names[0]} = {value};",
                 f'{pad}writeDebugStreamLine("v{names[0]}={FORMATS[kind]}", v{names[0]});']
     if choice == 4:
         if in_loop and draw(_BOOLS):

@@ -317,6 +317,9 @@ EDGE_CASES = {
     "atan2_and_tan": "task main() { float s = 0; for (int i = -5; i <= 5; i++) { "
                      "s += atan2(i * 0.3, i - 1.5) + tan(i * 0.1); } "
                      'writeDebugStreamLine("%.9g", s); }',
+    "const_short_circuit": "int a = 1; task main() { const bool b = a > 0 && a < 5; "
+                           "const int c = a > 0 ? a * 2 : 3; "
+                           'writeDebugStreamLine("%d %d", b, c * 2 + 1); }',
     "memset_address": "long big[2][2]; task main() { big[1][1] = 7; memset(&big, 255, 12); "
                       'writeDebugStreamLine("%d %d", big[0][0] * 2 + 1, big[1][1]); }',
     "widths": "long L = 100000; int i = 300; char c = 100; task main() { "

@@ -97,12 +97,14 @@ class ExprLowerer:
         return self.a.types[id(e)]
 
     def declare(self, t: Type, init: ast.Expr | None, observable: bool = False,
-                at: int | None = None) -> ast.Name:
+                at: int | None = None, assigned: bool = False) -> ast.Name:
+        """A temporary holding `init`, const in a const declaration unless it is `assigned`
+        later (the flag of && and ||)."""
         self.count += 1
         name = f"{self.prefix}{self.count}"
         self.temps.add(name)
-        decl = ast.VarDecl(type_spec(t, self.const and init is not None), name, (), init,
-                           loc=self.loc)
+        const = self.const and init is not None and not assigned
+        decl = ast.VarDecl(type_spec(t, const), name, (), init, loc=self.loc)
         stmt = self.node(ast.DeclStmt, (decl,))
         if at is None:
             self.out.add(stmt, observable)
@@ -247,7 +249,7 @@ class ExprLowerer:
         if isinstance(left, ast.Name) and left.id in self.bool_temps:
             flag = left
         else:
-            flag = self.declare(BASE_TYPES["bool"], left, self.observable(left))
+            flag = self.declare(BASE_TYPES["bool"], left, self.observable(left), assigned=True)
             self.bool_temps.add(flag.id)
         body, observable = self.nested(self.setter(flag, e.right))
         cond = flag if e.op == "&&" else self.node(ast.Unary, "!", flag)
