@@ -18,7 +18,8 @@ from nxtemu.lang import ast
 from nxtemu.lang.symbols import Analysis, FuncInfo, Symbol
 from nxtemu.lang.types import ArrayType, StructType, Type, VoidType
 from nxtemu.vm.costs import Charge, Costs, LoopCharges
-from nxtemu.vm.exprs import ExprCompiler, zero_value
+from nxtemu.vm.exprs import zero_value
+from nxtemu.vm.stores import StoreCompiler
 
 SIMPLE = (ast.ExprStmt, ast.DeclStmt, ast.Empty)
 
@@ -56,7 +57,7 @@ class _Switch:
     used: bool = False
 
 
-class Compiler(ExprCompiler):
+class Compiler(StoreCompiler):
     def __init__(self, analysis: Analysis, filename: str, float32: bool = True):
         self.result = analysis
         self.filename = filename

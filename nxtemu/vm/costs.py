@@ -69,8 +69,8 @@ class Charge:
 
 @dataclass
 class LoopCharges:
-    """What a loop costs, by when it is charged (`after_init` and `step` may hold Conditionals
-    of the parts they charge)."""
+    """What a loop costs, by when it is charged (`test` and `step` may end with a Conditional
+    of the part they charge)."""
 
     entry: int  # once, when the loop is reached (after a `for`'s initialiser)
     test: Charge  # before each test of the condition

@@ -20,8 +20,8 @@ from nxtemu.lang.consteval import ConstEvaluator
 from nxtemu.lang.symbols import Analysis, FuncInfo, Symbol
 from nxtemu.lang.typecheck import memory_target
 from nxtemu.lang.types import (
-    FLOAT, INT16, ArrayType, BoolType, FloatType, IntType, PointerType, StringType,
-    StructType, Type, arithmetic_result, is_integer,
+    ArrayType, BoolType, FloatType, IntType, PointerType, StringType, StructType, Type,
+    is_integer,
 )
 from nxtemu.vm.costs import Conditional
 from nxtemu.vm.memset import layout
@@ -94,7 +94,8 @@ def printf_kind(t: Type) -> str:
 
 
 class ExprCompiler(ConstEvaluator):
-    """Mixin of the compiler: it provides `temp()`, `written_globals` and `func`."""
+    """Mixin of the compiler: it provides `temp()`, `written_globals` and `func`; assignments
+    are nxtemu.vm.stores'."""
 
     result: Analysis
     func: FuncInfo | None
@@ -118,6 +119,13 @@ class ExprCompiler(ConstEvaluator):
         if isinstance(t, BoolType):
             return bool(value)
         return int(value)
+
+    def constant(self, e: ast.Expr) -> int | float | bool | None:
+        """The value of `e` when it is a constant that code need not compute: not one with side
+        effects, or with an operator charged as an `if` (whose code charges the CPU time)."""
+        if self.has_effects(e) or self.conditionals and self.charged(e):
+            return None
+        return self.const_value(e)
 
     def exact(self, ce: CE) -> str:
         return ce.code if ce.exact else wrap_code(ce.code, ce.type)
@@ -326,175 +334,7 @@ class ExprCompiler(ConstEvaluator):
         assert isinstance(base_type, StructType)
         return CE(f"{base}[{base_type.field_index(e.name)}]", t)
 
-    # assignment -------------------------------------------------------------------------------
-    def x_Assign(self, e: ast.Assign, t: Type) -> CE:
-        return CE(self.assign_code(e, as_expr=True), t)
-
-    def x_IncDec(self, e: ast.IncDec, t: Type) -> CE:
-        return CE(self.incdec_code(e, as_expr=True), t)
-
-    def assign_code(self, e: ast.Assign, as_expr: bool) -> str:
-        t = self.result.types[id(e.target)]
-        if e.op == "=" and isinstance(t, StructType):  # in place: references to it stay valid
-            return f"_assign({self.expr(e.target).code}, {self.expr(e.value).code})"
-        if e.op == "=":
-            return self.store(e.target, lambda old: self.conv(self.expr(e.value), t), as_expr,
-                              plain=True)
-        op = e.op[:-1]
-
-        def update(old: str) -> str:
-            value = self.expr(e.value)
-            work = arithmetic_result(t, value.type) if not isinstance(t, StringType) else t
-            if op in ("<<", ">>"):
-                work = INT16 if is_integer(t) and t.bits < 32 else t
-            return self.conv(self.arith(op, CE(old, t), value, work), t)
-
-        return self.store(e.target, update, as_expr)
-
-    def incdec_code(self, e: ast.IncDec, as_expr: bool) -> str:
-        t = self.result.types[id(e.target)]
-        one = CE("1.0" if isinstance(t, FloatType) else "1", FLOAT if isinstance(t, FloatType) else INT16)
-        work = FLOAT if isinstance(t, FloatType) else arithmetic_result(t, INT16)
-        op = "+" if e.op == "++" else "-"
-
-        def update(old: str) -> str:
-            return self.conv(self.arith(op, CE(old, t), one, work), t)
-
-        return self.store(e.target, update, as_expr, post=as_expr and not e.prefix)
-
-    def store(self, target: ast.Expr, update, as_expr: bool, post: bool = False,
-              plain: bool = False) -> str:
-        """Code storing `update(old_value_code)` into `target`: a statement, or when `as_expr`
-        an expression whose value is the new value (the old one when `post`). A `plain` store
-        (`=`, which does not read the old value) checks its indexes when it writes, after the
-        value is computed, as an indexed store does; the indexes themselves are read first."""
-        device = None
-        if isinstance(target, ast.Name):
-            device = self.result.devices.get(id(target))
-        elif isinstance(target, ast.Index) and isinstance(target.base, ast.Name):
-            device = self.result.devices.get(id(target.base))
-        if device is not None:
-            if plain and isinstance(target, ast.Index):
-                return self.store_device_late(target, device, update(None), as_expr)
-            return self.store_device(target, device, update, as_expr, post)
-        if plain and self.late_checked(target):
-            setup: list[tuple[str, str]] = []
-            c, k = self.late_ref(target, setup)
-            return self.late_store(setup, update(None), as_expr,
-                                   lambda v: f"{c}[{k}] = {v}", lambda v: f"_set({c}, {k}, {v})")
-        if isinstance(target, ast.Name):
-            sym = self.result.symbols[id(target)]
-            if not sym.ref and not sym.cell:
-                if sym.kind in ("global", "static"):
-                    self.written_globals.add(sym.pyname)
-                name = sym.pyname
-                if not as_expr:
-                    return f"{name} = {update(name)}"
-                if post:
-                    return f"({name}, ({name} := {update(name)}))[0]"
-                return f"({name} := {update(name)})"
-        c, k = self.ref(target)
-        setup = []
-        if not _simple(c):
-            setup.append((self.temp(), c))
-            c = setup[-1][0]
-        if not _simple(k):
-            setup.append((self.temp(), k))
-            k = setup[-1][0]
-        old = f"{c}[{k}]"
-        if not as_expr:
-            return "; ".join([f"{name} = {code}" for name, code in setup] + [f"{old} = {update(old)}"])
-        prefix = "".join(f"({name} := {code}), " for name, code in setup)
-        if post:
-            return f"({prefix}{old}, _set({c}, {k}, {update(old)}))[-2]"
-        if setup:
-            return f"({prefix}_set({c}, {k}, {update(old)}))[-1]"
-        return f"_set({c}, {k}, {update(old)})"
-
-    def store_device(self, target, device, update, as_expr: bool, post: bool) -> str:
-        if isinstance(target, ast.Name):
-            old = f"_rd_{device.impl}()"
-            new = update(old)
-            if not as_expr:
-                return f"_wr_{device.impl}({new})"
-            return f"_setd(_wr_{device.impl}, None, {new}, {old if post else 'None'})"
-        index = self.temp()
-        ix = f"({index} := {self.device_index(target.index, device)})"
-        old = f"_rd_{device.impl}({index})"
-        new = update(old)
-        if not as_expr:
-            return f"_wr_{device.impl}({ix}, {new})"
-        return f"_setd(_wr_{device.impl}, {ix}, {new}, {old if post else 'None'})"
-
-    def constant(self, e: ast.Expr) -> int | float | bool | None:
-        """The value of `e` when it is a constant that code need not compute: not one with side
-        effects, or with an operator charged as an `if` (whose code charges the CPU time)."""
-        if self.has_effects(e) or self.conditionals and self.charged(e):
-            return None
-        return self.const_value(e)
-
-    def late_checked(self, target: ast.Expr) -> bool:
-        """Whether the place is an array element or a member (of a struct that is not reached
-        through a pointer), which a plain store checks as it writes; not a string's character."""
-        if isinstance(target, ast.Member):
-            return not target.arrow
-        return isinstance(target, ast.Index) and not isinstance(
-            self.result.types[id(target.base)], StringType)
-
-    def late_ref(self, target: ast.Index | ast.Member, setup: list[tuple[str, str]]
-                 ) -> tuple[str, str]:
-        """(container, key) of an element written by a plain store: each index that is not a
-        constant is read into a temporary of `setup`, and checked where the code is evaluated."""
-        base_type = self.result.types[id(target.base)]
-        if isinstance(target, ast.Member):
-            assert isinstance(base_type, StructType)
-            return self.late_container(target.base, setup), str(base_type.field_index(target.name))
-        c = self.late_container(target.base, setup)
-        size = base_type.size if isinstance(base_type, ArrayType) else None
-        code = self.exact(self.expr(target.index))
-        folded = self.constant(target.index)
-        if isinstance(folded, int):
-            if size is not None and 0 <= folded < size:
-                return c, code
-        else:
-            setup.append((self.temp(), code))
-            code = setup[-1][0]
-        limit = str(size) if size is not None else f"len({c})"
-        return c, f"({code} if 0 <= {code} < {limit} else _oob({code}, {limit}))"
-
-    def late_container(self, e: ast.Expr, setup: list[tuple[str, str]]) -> str:
-        if self.late_checked(e) and not (
-                isinstance(e, ast.Index) and isinstance(e.base, ast.Name)
-                and id(e.base) in self.result.devices):
-            c, k = self.late_ref(e, setup)
-            return f"{c}[{k}]"
-        return self.expr(e).code
-
-    def late_store(self, setup: list[tuple[str, str]], value: str, as_expr: bool,
-                   statement, expression) -> str:
-        """The temporaries of `setup`, then the value, then the write (`statement(value)` or
-        `expression(value)`), which checks the indexes."""
-        if not as_expr:
-            return "; ".join([f"{name} = {code}" for name, code in setup] + [statement(value)])
-        v = self.temp()
-        prefix = "".join(f"({name} := {code}), " for name, code in setup)
-        return f"({prefix}({v} := {value}), {expression(v)})[-1]"
-
-    def store_device_late(self, target: ast.Index, device, value: str, as_expr: bool) -> str:
-        index = self.temp()
-        raw = self.exact(self.expr(target.index))
-        folded = self.constant(target.index)
-        if isinstance(folded, int) and 0 <= folded < device.size:
-            if not as_expr:
-                return f"_wr_{device.impl}({raw}, {value})"
-            return f"_setd(_wr_{device.impl}, {raw}, {value}, None)"
-        v = self.temp()
-        write = f"_wr_{device.impl}(_ix({index}, {device.size}), {v})"
-        if not as_expr:
-            return f"{index} = {raw}; {v} = {value}; {write}"
-        return (f"(({index} := {raw}), ({v} := {value}), "
-                f"_setd(_wr_{device.impl}, _ix({index}, {device.size}), {v}, None))[-1]")
-
+    # places -----------------------------------------------------------------------------------
     def ref(self, target: ast.Expr) -> tuple[str, str]:
         """A (container, key) pair through which `target` can be read and written."""
         if isinstance(target, ast.Name):
