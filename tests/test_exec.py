@@ -1184,3 +1184,13 @@ def test_robotc2_program_in_one_operator_form() -> None:
 }
 """
     assert stream(src, "robotc2") == ["-32768", "0.300000012", "1024", "-3 -1", "paper 32767"]
+
+
+def test_a_const_holds_its_initial_value_converted_to_its_type() -> None:
+    # folded where it is used, a const is the value its type stores: 300 in a char is 44, 5 in
+    # a bool is 1, 2.7 in an int is 2, 70000 in an int is 4464
+    decls = ("const char c = 300; const bool t = 5; const int i = 2.7; const int w = 70000; "
+             "int arr[c];")
+    body = ('writeDebugStreamLine("%d %d %d %d %d", c + 0, t + 0, i * 1.0 == 2.0, w + 0, '
+            "sizeof(arr) / sizeof(arr[0]));")
+    assert main(decls + body) == ["44 1 1 4464 44"]

@@ -339,7 +339,7 @@ class Analyser(CallResolver, StatementChecker, ExprChecker, ConstEvaluator):
                 sym = Symbol(d.name, "local", t, self.unique(f"v_{d.name}"), d.loc,
                              const=d.type.const)
             if sym.const and d.init is not None and not isinstance(d.init, ast.InitList):
-                sym.value = self.const_value(d.init)
+                sym.value = self.const_value_as(d.init, t)
             self.result.symbols[id(d)] = sym
             self.declare(d.name, sym, d)
 

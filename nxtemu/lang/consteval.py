@@ -33,6 +33,14 @@ class ConstEvaluator:
         except (ZeroDivisionError, _NotConstant):
             return None
 
+    def const_value_as(self, e: ast.Expr, t: Type) -> Value | None:
+        """The constant value of `e` stored in a `t`, as a const variable holds it (300 in a
+        char is 44); None when `e` is not a constant or `t` holds no number."""
+        try:
+            return self._convert(self._fold(e), t)
+        except (ZeroDivisionError, _NotConstant):
+            return None
+
     def _fold(self, e: ast.Expr) -> Value:
         if isinstance(e, ast.IntLit):
             return wrap(e.value, INT32)  # 0x80000000 to 0xFFFFFFFF are the bits of a negative long
