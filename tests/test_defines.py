@@ -111,3 +111,26 @@ def test_a_define_inside_a_function_is_expanded() -> None:
             "    } while (x < K && y);\n}\n")
     out = lowered(text)
     assert "#define K" not in out and "bool _t2 = x < 5;" in out
+
+
+def test_brackets_in_character_literals_do_not_make_a_body_bracketed() -> None:
+    text = "#define D ('(' + 1) * (')' - 39)\nint g = 1000 / (D);\ntask main() { }\n"
+    out = lowered(text)
+    assert "int g = 1000 / (('(' + 1) * (')' - 39));" in out
+    assert parsed(out, "out.c") == parsed(text, "p.c")
+
+
+def test_a_define_inside_a_struct_is_expanded() -> None:
+    text = "typedef struct {\n    int x;\n#define N 3\n    int v[N];\n} S;\nS s;\ntask main() { }\n"
+    out = lowered(text)
+    assert "#define N" not in out and "int v[3];" in out
+
+
+@pytest.mark.parametrize("define, uses", [("#define long int", "long _t1"),
+                                          ("#define true 0", "while (true)")])
+def test_a_macro_named_like_a_word_lower_writes_is_expanded(define: str, uses: str) -> None:
+    # lowered, `(x * 40000) / 1000` needs a long temporary, and the loop `while (true)`
+    text = (define + "\nint x = 3; int n = 0; long y;\ntask main() { int i = 0; "
+            "y = (x * 40000) / 1000 + 1; while (i < 3 && n < 9) { i++; n += 2 * i + 1; } }\n")
+    out = lowered(text)
+    assert define not in out and uses in out

@@ -444,6 +444,8 @@ OUT_OF_RANGE = {
                      "task main() { int i = 1; int j = -1; s[i].v[j] = f() * 2 + 1; }",
     "member_of_element": "typedef struct { int x; int y; } P; P pts[3];\n"
                          "task main() { int i = 5; pts[i].x = f() * 2 + 1; }",
+    "struct_element": "typedef struct { int x; int y; } P; P pts[3]; P q[3];\n"
+                      "task main() { int i = 5; pts[i] = q[f() * 2 - 1]; }",
     "device": "task main() { int m = 4; motor[m] = f() * 2 + 1; }",
     "in_an_expression": "int a[2]; int x; task main() { int i = 2; x = (a[i] = f() * 2) + 1; }",
 }
@@ -457,3 +459,22 @@ def test_an_index_out_of_range_stops_after_the_value_as_the_lowered_program_does
     result = assert_same_run(text + OUT_OF_RANGE[name], name + ".c", 1)
     assert result.status == "runtime_error" and result.debug_stream == ["f"]
     assert "out of range" in result.error["message"]
+
+
+TWO_FAULTS = {  # the first one is reported, lowered or not
+    "element_then_element": ("int a[3]; int m[4][2]; int x;\n"
+                             "task main() { int i = 3; int j = 4; x = a[i] + m[j][0] * 2; }",
+                             "array index 3 "),
+    "element_then_division": ("int a[3]; int x;\ntask main() { int i = 3; a[i] += x / 0 + 1; }",
+                              "array index 3 "),
+    "element_then_constant_index": ("int a[3]; int c[2];\n"
+                                    "task main() { int i = 3; a[i] += c[7] + 1; }",
+                                    "array index 3 "),
+}
+
+
+@pytest.mark.parametrize("name", TWO_FAULTS)
+def test_of_two_faults_the_first_stops_the_lowered_program_too(name: str) -> None:
+    text, first = TWO_FAULTS[name]
+    result = assert_same_run(text, name + ".c", 1)
+    assert result.status == "runtime_error" and first in result.error["message"]

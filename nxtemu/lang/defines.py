@@ -20,6 +20,10 @@ from nxtemu.lang.parser import parse
 from nxtemu.lang.preprocess import Define, Preprocessed
 
 _IDENT = re.compile(r"[A-Za-z_]\w*")
+# words the printer writes that are not names in the tree (types are: TypeSpec names)
+_KEYWORDS = frozenset({"true", "false", "if", "else", "while", "for", "do", "break", "continue",
+                       "return", "switch", "case", "default", "const", "static", "sizeof",
+                       "struct", "typedef", "enum", "task", "void"})
 _TOKEN = re.compile(r"\"(?:\\.|[^\"\\])*\"|'(?:\\.|[^'\\])*'|\.?\d[\w.]*|[A-Za-z_]\w*")
 
 
@@ -28,12 +32,15 @@ def write_back_defines(program: ast.Program, pre: Preprocessed,
                        ) -> tuple[ast.Program, list[tuple[Loc, str]]]:
     """`program` with the expressions of macro uses written as the macros' names, and the
     `#define` lines to print with the comments, where they were written. Left out (expanded):
-    macros named in `avoid` (the names of code lowering added, which a macro would change) and
-    those defined inside a function, whose statements lowering may move above the line."""
-    inside = [_lines(item) for item in program.items
-              if isinstance(item, (ast.FuncDef, ast.TaskDef)) and item.loc is not None]
-    lasting = [d for d in pre.defines if d.name not in avoid and not any(
-        first <= d.loc.line <= last for first, last in inside)]
+    macros named like a word the printed program writes (`avoid`: its names and types, such as
+    a temporary's `long` or the added atan2's `PI`; and keywords such as `true`), which the
+    macro would change, and those defined inside a top-level item (a function, whose
+    statements lowering may move above the line, or a struct, an enum or an initialiser, which
+    the line would split)."""
+    written = _KEYWORDS | avoid
+    inside = [(item.loc.file, *_lines(item)) for item in program.items if item.loc is not None]
+    lasting = [d for d in pre.defines if d.name not in written and not any(
+        file == d.loc.file and first <= d.loc.line <= last for file, first, last in inside)]
     kept = {d.name: d for d in lasting}
     bodies = {name: _expression(name, kept) for name in kept}
     bodies = {name: e for name, e in bodies.items() if e is not None and _whole(e, kept[name])}
@@ -73,7 +80,7 @@ def _whole(e: ast.Expr, define: Define) -> bool:
     """Whether the macro's name can stand where its expression is, whatever the operators
     around it: a bracketed body, or a literal, a name, a call, an element, a member, or a
     negative number."""
-    body = define.body
+    body = _TOKEN.sub(lambda m: "x" if m.group()[0] in "\"'" else m.group(), define.body)
     if body.startswith("(") and _closing(body) == len(body) - 1:
         return True
     if isinstance(e, ast.Unary) and e.op == "-":

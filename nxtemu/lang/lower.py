@@ -81,9 +81,7 @@ def lower_text(pre: Preprocessed, filename: str) -> str:
                  pragmas=pre.pragmas)
     analysis = analyse(tree, "robotc4", source_line=pre.source_line)
     lowered = lower_program(tree, analysis, frozenset(d.name for d in pre.defines))
-    added = [item for item in lowered.items
-             if any(item is support_function(name) for name in SUPPORT_FUNCTIONS)]
-    lowered, defines = write_back_defines(lowered, pre, program_names(ast.Program(tuple(added))))
+    lowered, defines = write_back_defines(lowered, pre, program_names(lowered))
     comments = list(pre.comments)
     for i, (loc, text) in enumerate(defines):  # a comment on a #define line stays on it
         trailing = [c for c in comments if c[0].file == loc.file and c[0].line == loc.line]

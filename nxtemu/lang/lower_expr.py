@@ -132,11 +132,50 @@ class ExprLowerer:
         """Whether evaluating the one-operator expression `e` has an effect or can fail."""
         if isinstance(e, ast.Call):
             return id(e) in self.impure
-        if isinstance(e, ast.Binary) and e.op in ("/", "%"):
-            return not self.constant(e.right)
-        if isinstance(e, ast.Index):
-            return not self.constant(e.index)
+        if isinstance(e, ast.Binary) and e.op in ("/", "%") and not self.constant_int(e.right):
+            return True  # a divisor that may be zero
+        if isinstance(e, ast.Index) and not self.in_range(e):
+            return True  # an index that may be out of range
         return any(self.observable(c) for c in e.children() if isinstance(c, ast.Expr))
+
+    def constant_int(self, e: ast.Expr) -> int | None:
+        """The value of a constant integer operand (a literal or a const), else None."""
+        if isinstance(e, ast.Unary) and e.op == "-":
+            v = self.constant_int(e.operand)
+            return None if v is None else -v
+        if isinstance(e, (ast.IntLit, ast.CharLit)):
+            return e.value
+        if isinstance(e, ast.Name) and self.constant(e):
+            sym = self.a.symbols.get(id(e))
+            value = getattr(sym, "value", None)
+            return value if isinstance(value, int) and not isinstance(value, bool) else None
+        return None
+
+    def in_range(self, e: ast.Index) -> bool:
+        """Whether `e`'s index is a constant within its array (so reading it cannot fail)."""
+        index = self.constant_int(e.index)
+        if index is None:
+            return False
+        device = self.a.devices.get(id(e.base)) if isinstance(e.base, ast.Name) else None
+        if device is not None:
+            size = getattr(device, "size", None)
+        else:
+            t = self.place_type(e.base)
+            size = t.size if isinstance(t, ArrayType) else None
+        return size is not None and 0 <= index < size
+
+    def place_type(self, e: ast.Expr) -> Type | None:
+        """The type of a place of the original program or made of its parts."""
+        if isinstance(e, ast.Name):
+            sym = self.a.symbols.get(id(e))
+            return sym.type if isinstance(sym, Symbol) else self.a.types.get(id(e))
+        if isinstance(e, ast.Index):
+            t = self.place_type(e.base)
+            return t.elem if isinstance(t, ArrayType) else None
+        if isinstance(e, ast.Member) and not e.arrow:
+            t = self.place_type(e.base)
+            return dict(t.fields).get(e.name) if isinstance(t, StructType) else None
+        return self.a.types.get(id(e))
 
     def constant(self, e: ast.Expr) -> bool:
         """A literal, or a name that always has the same value (not a temporary)."""

@@ -23,6 +23,15 @@ class StoreCompiler(ExprCompiler):
     def assign_code(self, e: ast.Assign, as_expr: bool) -> str:
         t = self.result.types[id(e.target)]
         if e.op == "=" and isinstance(t, StructType):  # in place: references to it stay valid
+            if self.late_checked(e.target):  # an element or member: checked as it is written
+                setup: list[tuple[str, str]] = []
+                c, k = self.late_ref(e.target, setup)
+                v = self.temp()  # the value first: a call's arguments are evaluated in order
+                parts = setup + [(v, self.expr(e.value).code)]
+                copy = f"_assign({c}[{k}], {v})"
+                if not as_expr:
+                    return "; ".join([f"{name} = {code}" for name, code in parts] + [copy])
+                return "(" + "".join(f"({name} := {code}), " for name, code in parts) + copy + ")[-1]"
             return f"_assign({self.expr(e.target).code}, {self.expr(e.value).code})"
         if e.op == "=":
             return self.store(e.target, lambda old: self.conv(self.expr(e.value), t), as_expr,
