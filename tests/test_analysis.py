@@ -876,3 +876,9 @@ def test_a_called_prototype_needs_a_definition() -> None:
     assert errors(src) == [(4, 3, "'f' is declared but never defined: its body is missing"),
                            (6, 11, "'g' is declared but never defined: its body is missing")]
     load("void unused();\ntask main() {}\n")
+
+
+def test_a_static_initial_value_cannot_use_a_parameter_or_local() -> None:
+    assert error("int f(int x) {\n  static int s = x + 1;\n  return s;\n}\ntask main() { f(1); }\n") == (
+        2, 18, "the initial value of static 's' cannot use the parameter 'x': it is set once, "
+               "before the program starts")

@@ -1194,3 +1194,11 @@ def test_a_const_holds_its_initial_value_converted_to_its_type() -> None:
     body = ('writeDebugStreamLine("%d %d %d %d %d", c + 0, t + 0, i * 1.0 == 2.0, w + 0, '
             "sizeof(arr) / sizeof(arr[0]));")
     assert main(decls + body) == ["44 1 1 4464 44"]
+
+
+def test_a_static_initial_value_may_read_globals_set_to_constants() -> None:
+    # constants first, then static locals, then globals computed by calls (which may use them)
+    top = ("int k = 4;\nint getk() { return k; }\n"
+           "int f() { static int s = k; static int t = getk(); s++; return s * 10 + t; }\n"
+           "int g = f();\n")
+    assert main('writeDebugStreamLine("%d %d", g, f());', top) == ["54 64"]

@@ -324,6 +324,7 @@ class Analyser(CallResolver, StatementChecker, ExprChecker, ConstEvaluator):
                 current, self.current = self.current, None  # set once before any task runs
                 self.initialiser(d.init, t, d)
                 self.current = current
+                self.no_locals(d.init, d.name)
             elif d.init is not None:
                 self.initialiser(d.init, t, d)
             elif d.type.const:
@@ -342,6 +343,18 @@ class Analyser(CallResolver, StatementChecker, ExprChecker, ConstEvaluator):
                 sym.value = self.const_value_as(d.init, t)
             self.result.symbols[id(d)] = sym
             self.declare(d.name, sym, d)
+
+    def no_locals(self, init: ast.Node, name: str) -> None:
+        """A static's initial value is set before the program starts: no local exists yet."""
+        stack = [init]
+        while stack:
+            node = stack.pop()
+            stack.extend(node.children())
+            sym = self.result.symbols.get(id(node)) if isinstance(node, ast.Name) else None
+            if isinstance(sym, Symbol) and sym.kind in ("local", "param"):
+                what = "parameter" if sym.kind == "param" else "local variable"
+                self.error(f"the initial value of static '{name}' cannot use the {what} "
+                           f"'{sym.name}': it is set once, before the program starts", node)
 
     def initialiser(self, init, t: Type, decl: ast.Node) -> None:
         if isinstance(init, ast.InitList):

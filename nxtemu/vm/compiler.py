@@ -94,11 +94,19 @@ class Compiler(StoreCompiler):
                 self.function(self.result.func_of[id(item)], item.body)
             elif isinstance(item, ast.TaskDef):
                 self.function(self.result.tasks[item.name], item.body)
-        self.lines += self.statics  # before the globals, whose initial values may call functions
-        for item in program.items:  # after the functions, which an initial value may call
-            if isinstance(item, ast.DeclStmt):
-                for d in item.decls:
-                    self.declaration(d, item.loc)
+        # After the functions, which an initial value may call: the globals with constant
+        # values, then the static locals (whose values may read them), then the globals whose
+        # values are computed (and may call functions with static locals), in their order.
+        decls = [(d, item.loc) for item in program.items if isinstance(item, ast.DeclStmt)
+                 for d in item.decls]
+        computed = [not self.constant_init(d.init) for d, _ in decls]
+        for (d, loc), later in zip(decls, computed):
+            if not later:
+                self.declaration(d, loc)
+        self.lines += self.statics
+        for (d, loc), later in zip(decls, computed):
+            if later:
+                self.declaration(d, loc)
         source_lines = ["    " * indent + code for indent, code, _ in self.lines]
         source = "\n".join(source_lines) + "\n"
         try:
@@ -204,6 +212,14 @@ class Compiler(StoreCompiler):
     def s_DeclStmt(self, s: ast.DeclStmt) -> None:
         for d in s.decls:
             self.declaration(d, s.loc)
+
+    def constant_init(self, init) -> bool:
+        """Whether an initial value is known before the program runs (none is: zero)."""
+        if init is None or isinstance(init, ast.StringLit):
+            return True
+        if isinstance(init, ast.InitList):
+            return all(self.constant_init(item) for item in init.items)
+        return self.constant(init) is not None
 
     def declaration(self, d: ast.VarDecl, loc: Loc | None) -> None:
         sym = self.result.symbols[id(d)]
