@@ -447,6 +447,13 @@ OUT_OF_RANGE = {
     "struct_element": "typedef struct { int x; int y; } P; P pts[3]; P q[3];\n"
                       "task main() { int i = 5; pts[i] = q[f() * 2 - 1]; }",
     "device": "task main() { int m = 4; motor[m] = f() * 2 + 1; }",
+    "read_of_nested_element": "int b[3][2]; int x; task main() { int i = 3; x = b[i][f() * 1] + 1; }",
+    "nested_increment": "int b[3][2]; task main() { int i = 3; b[i][f() * 1]++; }",
+    "constant_outer_index": "typedef struct { int x; int v[2]; } P; P ps[2];\n"
+                            "task main() { ps[-1].v[f() * 1] += 1; }",
+    "reference_argument": "int a[3]; void set(int &r, int v) { r = v; }\n"
+                          "task main() { int i = 5; set(a[i], f() * 2); }",
+    "memset_target": "int a[3]; task main() { int i = 5; memset(&a[i], 0, f() * 2); }",
     "in_an_expression": "int a[2]; int x; task main() { int i = 2; x = (a[i] = f() * 2) + 1; }",
 }
 

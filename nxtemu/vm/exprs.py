@@ -81,6 +81,23 @@ def _simple(code: str) -> bool:
     return code.replace("_", "").isalnum() or code.startswith("'")
 
 
+def _elements(place: ast.Expr) -> list[ast.Index]:
+    """The elements a place goes through, innermost (its index evaluated first) first."""
+    found: list[ast.Index] = []
+    while isinstance(place, (ast.Index, ast.Member)):
+        if isinstance(place, ast.Index):
+            found.append(place)
+        place = place.base
+    return found[::-1]
+
+
+def _after_setup(setup: list[tuple[str, str]], code: str) -> str:
+    """`code` evaluated after the temporaries of `setup`, in their order."""
+    if not setup:
+        return code
+    return "(" + "".join(f"({name} := {value}), " for name, value in setup) + code + ")[-1]"
+
+
 def printf_kind(t: Type) -> str:
     if isinstance(t, FloatType):
         return "float"
@@ -301,6 +318,10 @@ class ExprCompiler(ConstEvaluator):
         device = self.result.devices.get(id(e.base)) if isinstance(e.base, ast.Name) else None
         if device is not None:
             return CE(f"_rd_{device.impl}({self.device_index(e.index, device)})", t)
+        if self.late_checked(e) and self.observable_after_a_check([e]):
+            setup: list[tuple[str, str]] = []
+            c, k = self.late_ref(e, setup)
+            return CE(_after_setup(setup, f"{c}[{k}]"), t)
         base_type = self.result.types[id(e.base)]
         base = self.expr(e.base).code
         if isinstance(base_type, StringType):
@@ -335,6 +356,76 @@ class ExprCompiler(ConstEvaluator):
         return CE(f"{base}[{base_type.field_index(e.name)}]", t)
 
     # places -----------------------------------------------------------------------------------
+    def late_checked(self, target: ast.Expr) -> bool:
+        """Whether the place is an array element or a member (of a struct that is not reached
+        through a pointer), which a plain store checks as it writes; not a string's character."""
+        if isinstance(target, ast.Member):
+            return not target.arrow
+        return isinstance(target, ast.Index) and not isinstance(
+            self.result.types[id(target.base)], StringType)
+
+    def late_ref(self, target: ast.Index | ast.Member, setup: list[tuple[str, str]]
+                 ) -> tuple[str, str]:
+        """(container, key) of an element written by a plain store: each index that is not a
+        constant is read into a temporary of `setup`, and checked where the code is evaluated."""
+        base_type = self.result.types[id(target.base)]
+        if isinstance(target, ast.Member):
+            assert isinstance(base_type, StructType)
+            return self.late_container(target.base, setup), str(base_type.field_index(target.name))
+        c = self.late_container(target.base, setup)
+        size = base_type.size if isinstance(base_type, ArrayType) else None
+        code = self.exact(self.expr(target.index))
+        folded = self.constant(target.index)
+        if isinstance(folded, int):
+            if size is not None and 0 <= folded < size:
+                return c, code
+        else:
+            setup.append((self.temp(), code))
+            code = setup[-1][0]
+        limit = str(size) if size is not None else f"len({c})"
+        return c, f"({code} if 0 <= {code} < {limit} else _oob({code}, {limit}))"
+
+    def late_container(self, e: ast.Expr, setup: list[tuple[str, str]]) -> str:
+        if self.late_checked(e) and not (
+                isinstance(e, ast.Index) and isinstance(e.base, ast.Name)
+                and id(e.base) in self.result.devices):
+            c, k = self.late_ref(e, setup)
+            return f"{c}[{k}]"
+        return self.expr(e).code
+
+    def observable_after_a_check(self, places: list[ast.Expr], later: list[ast.Expr] = ()
+                                 ) -> bool:
+        """Whether, evaluated in order, an index of `places` would be checked before something
+        that has an effect or can fail: a later index of the same place, or one of `later`.
+        The single-operator form computes all of them first, and checks as it reads; so does
+        the VM then (late_ref), that the first fault is the same."""
+        pending = False  # an index checked so far
+        for place in places:
+            for element in _elements(place):
+                if pending and self.observable(element.index):
+                    return True
+                pending = pending or self.out_of_range(element)
+        return pending and any(self.observable(x) for x in later)
+
+    def observable(self, e: ast.Node) -> bool:
+        return self.has_effects(e) or self.can_fail(e)
+
+    def can_fail(self, e: ast.Node) -> bool:
+        """Whether evaluating `e` may stop the program: a division, an index or a pointer."""
+        if isinstance(e, ast.Binary) and e.op in ("/", "%") and not self.constant(e.right):
+            return True
+        if isinstance(e, ast.Index) and self.out_of_range(e):
+            return True
+        if isinstance(e, ast.Unary) and e.op == "*" or isinstance(e, ast.Member) and e.arrow:
+            return True
+        return any(self.can_fail(c) for c in e.children())
+
+    def out_of_range(self, e: ast.Index) -> bool:
+        """Whether the index of element `e` may be out of range (a constant within is not)."""
+        index, t = self.constant(e.index), self.result.types.get(id(e.base))
+        return not (isinstance(index, int) and isinstance(t, ArrayType) and t.size is not None
+                    and 0 <= index < t.size)
+
     def ref(self, target: ast.Expr) -> tuple[str, str]:
         """A (container, key) pair through which `target` can be read and written."""
         if isinstance(target, ast.Name):
@@ -387,47 +478,72 @@ class ExprCompiler(ConstEvaluator):
         return CE(self.builtin_call(e, callee), t, exact=not (callee.pure and is_integer(t)))
 
     def user_call(self, e: ast.Call, f: FuncInfo) -> str:
-        args: list[str] = []
         exprs = list(e.args) + [d for d in f.defaults[len(e.args):]]
         written = f.node.params if isinstance(f.node, ast.FuncDef) else ()
+        places = [i for i, param in enumerate(f.params[:len(exprs)])
+                  if param.ref or isinstance(param.type, ArrayType)
+                  or isinstance(param.type, StructType) and written[i].ref]
+        late, setup = self.late_places(exprs, places), []
+        args: list[str] = []
         for i, (arg, param) in enumerate(zip(exprs, f.params)):
             if param.ref:
-                c, k = self.ref(arg)
+                c, k = self.late_ref(arg, setup) if late and self.late_checked(arg) else self.ref(arg)
                 args += [c, k]
-            elif isinstance(param.type, ArrayType) or (
-                    isinstance(param.type, StructType) and written[i].ref):
-                args.append(self.expr(arg).code)  # arrays, and structs by reference, are shared
+            elif i in places:  # arrays, and structs by reference, are shared
+                args.append(self.late_container(arg, setup) if late else self.expr(arg).code)
             else:
-                args.append(self.conv(self.expr(arg), param.type))
+                args.append(self.late_value(self.conv(self.expr(arg), param.type), setup, late))
         call = f"{f.pyname}({', '.join(args)})"
-        return f"(yield from {call})" if f.generator else call
+        return _after_setup(setup, f"(yield from {call})" if f.generator else call)
+
+    def late_places(self, args: list[ast.Expr], places: list[int]) -> bool:
+        """Whether a call's place arguments are checked after all its arguments are computed,
+        as the single-operator form does: when one is checked before something observable."""
+        if not places:
+            return False
+        first = places[0]
+        return self.observable_after_a_check([args[i] for i in places],
+                                             [a for i, a in enumerate(args) if i > first])
+
+    def late_value(self, code: str, setup: list[tuple[str, str]], late: bool) -> str:
+        """An argument computed into a temporary of `setup` when the places are checked late."""
+        if not late or _simple(code):
+            return code
+        setup.append((self.temp(), code))
+        return setup[-1][0]
 
     def builtin_call(self, e: ast.Call, f: bi.Function) -> str:
         if f.memory_param:
             target = memory_target(e.args[0])
-            c, k = self.ref(target)
+            late, setup = self.late_places([target, *e.args[1:]], [0]), []
+            c, k = self.late_ref(target, setup) if late and self.late_checked(target) else (
+                self.ref(target))
             shape = layout(self.result.types[id(target)])
-            value, count = (self.exact(self.expr(a)) for a in e.args[1:])
-            return f"_memset({c}, {k}, {value}, {count}, {shape!r})"
+            value, count = (self.late_value(self.exact(self.expr(a)), setup, late)
+                            for a in e.args[1:])
+            return _after_setup(setup, f"_memset({c}, {k}, {value}, {count}, {shape!r})")
         if f.task_param:
             args = [str(self.result.task_args[id(e)].task_index)]
             args += [self.exact(self.expr(a)) for a in e.args[1:]]  # StartTask's priority
             return f"_bi_{f.impl}({', '.join(args)})"
+        late, setup = self.late_places(list(e.args), sorted(f.ref_params)), []
         args: list[str] = []
         for i, (arg, param) in enumerate(zip(e.args, f.params)):
             if i in f.ref_params:
-                c, k = self.ref(arg)
+                c, k = self.late_ref(arg, setup) if late and self.late_checked(arg) else (
+                    self.ref(arg))
                 args += [c, k]
-            elif isinstance(param, StringType):
-                args.append(self.expr(arg).code)  # a runtime function reads the whole text
+            elif isinstance(param, StringType):  # a runtime function reads the whole text
+                args.append(self.late_value(self.expr(arg).code, setup, late))
             else:
-                args.append(self.conv(self.expr(arg), param))
+                args.append(self.late_value(self.conv(self.expr(arg), param), setup, late))
         if f.varargs:
             extra = [self.expr(a) for a in e.args[len(f.params):]]
-            pairs = "".join(f"({self.exact(x)}, {printf_kind(x.type)!r}), " for x in extra)
+            pairs = "".join(f"({self.late_value(self.exact(x), setup, late)}, "
+                            f"{printf_kind(x.type)!r}), " for x in extra)
             args.append(f"({pairs})")
         prefix = "_m_" if f.pure else "_bi_"
-        return f"{prefix}{f.impl}({', '.join(args)})"
+        return _after_setup(setup, f"{prefix}{f.impl}({', '.join(args)})")
 
     # analysis helpers -------------------------------------------------------------------------
     def has_effects(self, e: ast.Node) -> bool:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from nxtemu.lang import ast
 from nxtemu.lang.types import (
-    FLOAT, INT16, ArrayType, FloatType, StringType, StructType, Type, arithmetic_result,
+    FLOAT, INT16, FloatType, StringType, StructType, Type, arithmetic_result,
     is_integer,
 )
 from nxtemu.vm.exprs import CE, ExprCompiler, _simple
@@ -89,8 +89,11 @@ class StoreCompiler(ExprCompiler):
                 if post:
                     return f"({name}, ({name} := {update(name)}))[0]"
                 return f"({name} := {update(name)})"
-        c, k = self.ref(target)
-        setup = []
+        setup: list[tuple[str, str]] = []
+        if self.late_checked(target) and self.observable_after_a_check([target]):
+            c, k = self.late_ref(target, setup)  # its indexes computed, then checked
+        else:
+            c, k = self.ref(target)
         if not _simple(c):
             setup.append((self.temp(), c))
             c = setup[-1][0]
@@ -121,43 +124,6 @@ class StoreCompiler(ExprCompiler):
         if not as_expr:
             return f"_wr_{device.impl}({ix}, {new})"
         return f"_setd(_wr_{device.impl}, {ix}, {new}, {old if post else 'None'})"
-
-    def late_checked(self, target: ast.Expr) -> bool:
-        """Whether the place is an array element or a member (of a struct that is not reached
-        through a pointer), which a plain store checks as it writes; not a string's character."""
-        if isinstance(target, ast.Member):
-            return not target.arrow
-        return isinstance(target, ast.Index) and not isinstance(
-            self.result.types[id(target.base)], StringType)
-
-    def late_ref(self, target: ast.Index | ast.Member, setup: list[tuple[str, str]]
-                 ) -> tuple[str, str]:
-        """(container, key) of an element written by a plain store: each index that is not a
-        constant is read into a temporary of `setup`, and checked where the code is evaluated."""
-        base_type = self.result.types[id(target.base)]
-        if isinstance(target, ast.Member):
-            assert isinstance(base_type, StructType)
-            return self.late_container(target.base, setup), str(base_type.field_index(target.name))
-        c = self.late_container(target.base, setup)
-        size = base_type.size if isinstance(base_type, ArrayType) else None
-        code = self.exact(self.expr(target.index))
-        folded = self.constant(target.index)
-        if isinstance(folded, int):
-            if size is not None and 0 <= folded < size:
-                return c, code
-        else:
-            setup.append((self.temp(), code))
-            code = setup[-1][0]
-        limit = str(size) if size is not None else f"len({c})"
-        return c, f"({code} if 0 <= {code} < {limit} else _oob({code}, {limit}))"
-
-    def late_container(self, e: ast.Expr, setup: list[tuple[str, str]]) -> str:
-        if self.late_checked(e) and not (
-                isinstance(e, ast.Index) and isinstance(e.base, ast.Name)
-                and id(e.base) in self.result.devices):
-            c, k = self.late_ref(e, setup)
-            return f"{c}[{k}]"
-        return self.expr(e).code
 
     def late_store(self, setup: list[tuple[str, str]], value: str, as_expr: bool,
                    statement, expression) -> str:
