@@ -25,6 +25,7 @@ from nxtemu.lang.types import (
 )
 from nxtemu.vm.costs import Conditional
 from nxtemu.vm.memset import layout
+from nxtemu.vm.places import PlaceCompiler, simple_code
 from nxtemu.vm.values import STRING_CAPACITY
 
 WRAP_COMMUTES = {"+", "-", "*", "&", "|", "^"}
@@ -76,21 +77,6 @@ def zero_value(t: Type) -> str:
     return "0"
 
 
-def _simple(code: str) -> bool:
-    """A name or a literal: safe to evaluate twice."""
-    return code.replace("_", "").isalnum() or code.startswith("'")
-
-
-def _elements(place: ast.Expr) -> list[ast.Index]:
-    """The elements a place goes through, innermost (its index evaluated first) first."""
-    found: list[ast.Index] = []
-    while isinstance(place, (ast.Index, ast.Member)):
-        if isinstance(place, ast.Index):
-            found.append(place)
-        place = place.base
-    return found[::-1]
-
-
 def _after_setup(setup: list[tuple[str, str]], code: str) -> str:
     """`code` evaluated after the temporaries of `setup`, in their order."""
     if not setup:
@@ -110,7 +96,7 @@ def printf_kind(t: Type) -> str:
     return "int"
 
 
-class ExprCompiler(ConstEvaluator):
+class ExprCompiler(PlaceCompiler, ConstEvaluator):
     """Mixin of the compiler: it provides `temp()`, `written_globals` and `func`; assignments
     are nxtemu.vm.stores'."""
 
@@ -355,117 +341,6 @@ class ExprCompiler(ConstEvaluator):
         assert isinstance(base_type, StructType)
         return CE(f"{base}[{base_type.field_index(e.name)}]", t)
 
-    # places -----------------------------------------------------------------------------------
-    def late_checked(self, target: ast.Expr) -> bool:
-        """Whether the place is an array element or a member (of a struct that is not reached
-        through a pointer), which a plain store checks as it writes; not a string's character."""
-        if isinstance(target, ast.Member):
-            return not target.arrow
-        return isinstance(target, ast.Index) and not isinstance(
-            self.result.types[id(target.base)], StringType)
-
-    def late_ref(self, target: ast.Index | ast.Member, setup: list[tuple[str, str]]
-                 ) -> tuple[str, str]:
-        """(container, key) of an element written by a plain store: each index that is not a
-        constant is read into a temporary of `setup`, and checked where the code is evaluated."""
-        base_type = self.result.types[id(target.base)]
-        if isinstance(target, ast.Member):
-            assert isinstance(base_type, StructType)
-            return self.late_container(target.base, setup), str(base_type.field_index(target.name))
-        c = self.late_container(target.base, setup)
-        size = base_type.size if isinstance(base_type, ArrayType) else None
-        code = self.exact(self.expr(target.index))
-        folded = self.constant(target.index)
-        if isinstance(folded, int):
-            if size is not None and 0 <= folded < size:
-                return c, code
-        else:
-            setup.append((self.temp(), code))
-            code = setup[-1][0]
-        limit = str(size) if size is not None else f"len({c})"
-        return c, f"({code} if 0 <= {code} < {limit} else _oob({code}, {limit}))"
-
-    def late_container(self, e: ast.Expr, setup: list[tuple[str, str]]) -> str:
-        if self.late_checked(e) and not (
-                isinstance(e, ast.Index) and isinstance(e.base, ast.Name)
-                and id(e.base) in self.result.devices):
-            c, k = self.late_ref(e, setup)
-            return f"{c}[{k}]"
-        return self.expr(e).code
-
-    def observable_after_a_check(self, places: list[ast.Expr], later: list[ast.Expr] = ()
-                                 ) -> bool:
-        """Whether, evaluated in order, an index of `places` would be checked before something
-        that has an effect or can fail: a later index of the same place, or one of `later`.
-        The single-operator form computes all of them first, and checks as it reads; so does
-        the VM then (late_ref), that the first fault is the same."""
-        pending = False  # an index checked so far
-        for place in places:
-            for element in _elements(place):
-                if pending and self.observable(element.index):
-                    return True
-                pending = pending or self.out_of_range(element)
-        return pending and any(self.observable(x) for x in later)
-
-    def observable(self, e: ast.Node) -> bool:
-        return self.has_effects(e) or self.can_fail(e)
-
-    def can_fail(self, e: ast.Node) -> bool:
-        """Whether evaluating `e` may stop the program: a division, an index or a pointer."""
-        if isinstance(e, ast.Binary) and e.op in ("/", "%") and not self.constant(e.right):
-            return True
-        if isinstance(e, ast.Index) and self.out_of_range(e):
-            return True
-        if isinstance(e, ast.Unary) and e.op == "*" or isinstance(e, ast.Member) and e.arrow:
-            return True
-        return any(self.can_fail(c) for c in e.children())
-
-    def out_of_range(self, e: ast.Index) -> bool:
-        """Whether the index of element `e` may be out of range (a constant within is not)."""
-        index, t = self.constant(e.index), self.result.types.get(id(e.base))
-        return not (isinstance(index, int) and isinstance(t, ArrayType) and t.size is not None
-                    and 0 <= index < t.size)
-
-    def ref(self, target: ast.Expr) -> tuple[str, str]:
-        """A (container, key) pair through which `target` can be read and written."""
-        if isinstance(target, ast.Name):
-            sym = self.result.symbols[id(target)]
-            if sym.ref:
-                return sym.pyname, f"{sym.pyname}_k"
-            if sym.cell:
-                return sym.pyname, "0"
-            if sym.kind in ("global", "static"):
-                return "_G", repr(sym.pyname)
-            if isinstance(sym.type, (StructType, ArrayType)):
-                return f"[{sym.pyname}]", "0"
-            raise AssertionError(f"local {sym.name} referenced without a cell")
-        if isinstance(target, ast.Index):
-            base_type = self.result.types[id(target.base)]
-            base = self.expr(target.base).code
-            if isinstance(base_type, StringType):
-                raise AssertionError("string characters are read-only")
-            return base, self.checked_index(target.index, base_type, base)
-        if isinstance(target, ast.Member):
-            base_type = self.result.types[id(target.base)]
-            if target.arrow:
-                c, k = self.pointer(target.base)
-                base, base_type = f"{c}[{k}]", base_type.target
-            else:
-                base = self.expr(target.base).code
-            return base, str(base_type.field_index(target.name))
-        if isinstance(target, ast.Unary) and target.op == "*":
-            return self.pointer(target.operand)
-        raise AssertionError(f"not an lvalue: {target}")
-
-    def pointer(self, operand: ast.Expr) -> tuple[str, str]:
-        """The (container, key) a pointer holds, checked not to be null, with the pointer's own
-        expression evaluated once."""
-        p = self.expr(operand).code
-        if _simple(p):
-            return f"_ptr({p})[0]", f"{p}[1]"
-        t = self.temp()
-        return f"_ptr(({t} := {p}))[0]", f"{t}[1]"
-
     # calls ------------------------------------------------------------------------------------
     def x_Call(self, e: ast.Call, t: Type) -> CE:
         device = self.result.devices.get(id(e))
@@ -507,7 +382,7 @@ class ExprCompiler(ConstEvaluator):
 
     def late_value(self, code: str, setup: list[tuple[str, str]], late: bool) -> str:
         """An argument computed into a temporary of `setup` when the places are checked late."""
-        if not late or _simple(code):
+        if not late or simple_code(code):
             return code
         setup.append((self.temp(), code))
         return setup[-1][0]

@@ -8,7 +8,8 @@ from nxtemu.lang.types import (
     FLOAT, INT16, FloatType, StringType, StructType, Type, arithmetic_result,
     is_integer,
 )
-from nxtemu.vm.exprs import CE, ExprCompiler, _simple
+from nxtemu.vm.exprs import CE, ExprCompiler
+from nxtemu.vm.places import simple_code
 
 
 class StoreCompiler(ExprCompiler):
@@ -94,10 +95,10 @@ class StoreCompiler(ExprCompiler):
             c, k = self.late_ref(target, setup)  # its indexes computed, then checked
         else:
             c, k = self.ref(target)
-        if not _simple(c):
+        if not simple_code(c):
             setup.append((self.temp(), c))
             c = setup[-1][0]
-        if not _simple(k):
+        if not simple_code(k):
             setup.append((self.temp(), k))
             k = setup[-1][0]
         old = f"{c}[{k}]"
