@@ -25,7 +25,7 @@ from nxtemu.lang.types import (
 )
 from nxtemu.vm.costs import Conditional
 from nxtemu.vm.memset import layout
-from nxtemu.vm.places import PlaceCompiler, simple_code
+from nxtemu.vm.places import PlaceCompiler, after_setup, simple_code
 from nxtemu.vm.values import STRING_CAPACITY
 
 WRAP_COMMUTES = {"+", "-", "*", "&", "|", "^"}
@@ -75,13 +75,6 @@ def zero_value(t: Type) -> str:
     if isinstance(t, PointerType):
         return "None"
     return "0"
-
-
-def _after_setup(setup: list[tuple[str, str]], code: str) -> str:
-    """`code` evaluated after the temporaries of `setup`, in their order."""
-    if not setup:
-        return code
-    return "(" + "".join(f"({name} := {value}), " for name, value in setup) + code + ")[-1]"
 
 
 def printf_kind(t: Type) -> str:
@@ -307,7 +300,7 @@ class ExprCompiler(PlaceCompiler, ConstEvaluator):
         if self.late_checked(e) and self.observable_after_a_check([e]):
             setup: list[tuple[str, str]] = []
             c, k = self.late_ref(e, setup)
-            return CE(_after_setup(setup, f"{c}[{k}]"), t)
+            return CE(after_setup(setup, f"{c}[{k}]"), t)
         base_type = self.result.types[id(e.base)]
         base = self.expr(e.base).code
         if isinstance(base_type, StringType):
@@ -369,7 +362,7 @@ class ExprCompiler(PlaceCompiler, ConstEvaluator):
             else:
                 args.append(self.late_value(self.conv(self.expr(arg), param.type), setup, late))
         call = f"{f.pyname}({', '.join(args)})"
-        return _after_setup(setup, f"(yield from {call})" if f.generator else call)
+        return after_setup(setup, f"(yield from {call})" if f.generator else call)
 
     def late_places(self, args: list[ast.Expr], places: list[int]) -> bool:
         """Whether a call's place arguments are checked after all its arguments are computed,
@@ -396,7 +389,7 @@ class ExprCompiler(PlaceCompiler, ConstEvaluator):
             shape = layout(self.result.types[id(target)])
             value, count = (self.late_value(self.exact(self.expr(a)), setup, late)
                             for a in e.args[1:])
-            return _after_setup(setup, f"_memset({c}, {k}, {value}, {count}, {shape!r})")
+            return after_setup(setup, f"_memset({c}, {k}, {value}, {count}, {shape!r})")
         if f.task_param:
             args = [str(self.result.task_args[id(e)].task_index)]
             args += [self.exact(self.expr(a)) for a in e.args[1:]]  # StartTask's priority
@@ -418,7 +411,7 @@ class ExprCompiler(PlaceCompiler, ConstEvaluator):
                             f"{printf_kind(x.type)!r}), " for x in extra)
             args.append(f"({pairs})")
         prefix = "_m_" if f.pure else "_bi_"
-        return _after_setup(setup, f"{prefix}{f.impl}({', '.join(args)})")
+        return after_setup(setup, f"{prefix}{f.impl}({', '.join(args)})")
 
     # analysis helpers -------------------------------------------------------------------------
     def has_effects(self, e: ast.Node) -> bool:

@@ -13,6 +13,18 @@ def simple_code(code: str) -> bool:
     return code.replace("_", "").isalnum() or code.startswith("'")
 
 
+def after_setup(setup: list[tuple[str, str]], code: str) -> str:
+    """The expression `code` evaluated after the temporaries of `setup`, in their order."""
+    if not setup:
+        return code
+    return "(" + "".join(f"({name} := {value}), " for name, value in setup) + code + ")[-1]"
+
+
+def setup_statement(setup: list[tuple[str, str]], code: str) -> str:
+    """The statement `code` run after the temporaries of `setup`, in their order."""
+    return "; ".join([f"{name} = {value}" for name, value in setup] + [code])
+
+
 class PlaceCompiler:
     """Mixin of the expression compiler, whose `expr`, `exact`, `constant`, `temp` and
     `checked_index` it uses."""

@@ -9,7 +9,7 @@ from nxtemu.lang.types import (
     is_integer,
 )
 from nxtemu.vm.exprs import CE, ExprCompiler
-from nxtemu.vm.places import simple_code
+from nxtemu.vm.places import after_setup, setup_statement, simple_code
 
 
 class StoreCompiler(ExprCompiler):
@@ -27,12 +27,9 @@ class StoreCompiler(ExprCompiler):
             if self.late_checked(e.target):  # an element or member: checked as it is written
                 setup: list[tuple[str, str]] = []
                 c, k = self.late_ref(e.target, setup)
-                v = self.temp()  # the value first: a call's arguments are evaluated in order
-                parts = setup + [(v, self.expr(e.value).code)]
-                copy = f"_assign({c}[{k}], {v})"
-                if not as_expr:
-                    return "; ".join([f"{name} = {code}" for name, code in parts] + [copy])
-                return "(" + "".join(f"({name} := {code}), " for name, code in parts) + copy + ")[-1]"
+                copy = lambda v: f"_assign({c}[{k}], {v})"  # noqa: E731
+                return self.late_store(setup, self.expr(e.value).code, as_expr, copy, copy,
+                                       value_first=True)
             return f"_assign({self.expr(e.target).code}, {self.expr(e.value).code})"
         if e.op == "=":
             return self.store(e.target, lambda old: self.conv(self.expr(e.value), t), as_expr,
@@ -103,13 +100,11 @@ class StoreCompiler(ExprCompiler):
             k = setup[-1][0]
         old = f"{c}[{k}]"
         if not as_expr:
-            return "; ".join([f"{name} = {code}" for name, code in setup] + [f"{old} = {update(old)}"])
-        prefix = "".join(f"({name} := {code}), " for name, code in setup)
+            return setup_statement(setup, f"{old} = {update(old)}")
         if post:
+            prefix = "".join(f"({name} := {code}), " for name, code in setup)
             return f"({prefix}{old}, _set({c}, {k}, {update(old)}))[-2]"
-        if setup:
-            return f"({prefix}_set({c}, {k}, {update(old)}))[-1]"
-        return f"_set({c}, {k}, {update(old)})"
+        return after_setup(setup, f"_set({c}, {k}, {update(old)})")
 
     def store_device(self, target, device, update, as_expr: bool, post: bool) -> str:
         if isinstance(target, ast.Name):
@@ -127,26 +122,27 @@ class StoreCompiler(ExprCompiler):
         return f"_setd(_wr_{device.impl}, {ix}, {new}, {old if post else 'None'})"
 
     def late_store(self, setup: list[tuple[str, str]], value: str, as_expr: bool,
-                   statement, expression) -> str:
+                   statement, expression, value_first: bool = False) -> str:
         """The temporaries of `setup`, then the value, then the write (`statement(value)` or
-        `expression(value)`), which checks the indexes."""
-        if not as_expr:
-            return "; ".join([f"{name} = {code}" for name, code in setup] + [statement(value)])
+        `expression(value)`), which checks the indexes. The value goes into a temporary first
+        in an expression, and in a statement when it is `value_first` (a call, whose arguments
+        are evaluated in order; an assignment statement evaluates its value first)."""
+        if not as_expr and not value_first:
+            return setup_statement(setup, statement(value))
         v = self.temp()
-        prefix = "".join(f"({name} := {code}), " for name, code in setup)
-        return f"({prefix}({v} := {value}), {expression(v)})[-1]"
+        write = expression(v) if as_expr else statement(v)
+        return (after_setup if as_expr else setup_statement)([*setup, (v, value)], write)
 
     def store_device_late(self, target: ast.Index, device, value: str, as_expr: bool) -> str:
-        index = self.temp()
         raw = self.exact(self.expr(target.index))
         folded = self.constant(target.index)
         if isinstance(folded, int) and 0 <= folded < device.size:
             if not as_expr:
                 return f"_wr_{device.impl}({raw}, {value})"
             return f"_setd(_wr_{device.impl}, {raw}, {value}, None)"
-        v = self.temp()
-        write = f"_wr_{device.impl}(_ix({index}, {device.size}), {v})"
-        if not as_expr:
-            return f"{index} = {raw}; {v} = {value}; {write}"
-        return (f"(({index} := {raw}), ({v} := {value}), "
-                f"_setd(_wr_{device.impl}, _ix({index}, {device.size}), {v}, None))[-1]")
+        index = self.temp()
+        checked = f"_ix({index}, {device.size})"
+        return self.late_store([(index, raw)], value, as_expr,
+                               lambda v: f"_wr_{device.impl}({checked}, {v})",
+                               lambda v: f"_setd(_wr_{device.impl}, {checked}, {v}, None)",
+                               value_first=True)
