@@ -142,7 +142,9 @@ def test_motor_states_follow_the_motor_stepwise():
         motor.advance(0.01)
         angles.append(motor.angle)
         speeds.append(motor.speed)
-    angle, speed = motor_states(0.0, 0.0, w_ss, -w_ss, tau, times, np.append(0.0, times[:-1]))
+    one = np.zeros(len(times), dtype=np.int64)  # every row in the one snapshot
+    angle, speed = motor_states(*np.array([[0.0], [0.0], [w_ss], [-w_ss], [tau]]), one, times,
+                                np.append(0.0, times[:-1]))
     assert angle == pytest.approx(angles, rel=1e-13, abs=1e-13)
     assert speed == pytest.approx(speeds, rel=1e-13)
     settled = np.array(speeds) == w_ss  # stepwise, the transient is dropped below SETTLED_RAD
@@ -162,10 +164,9 @@ def test_poses_follow_the_plant_stepwise():
         left.advance(0.013)
         right.advance(0.013)
     c, b = PAPER_ROBOT.wheel_radius, PAPER_ROBOT.axle_length
-    first = np.zeros(len(times), dtype=bool)
-    first[0] = True
-    x, y, theta = poses((0.2, -0.1, 0.5), (wl, -wl, tl), (wr, -wr, tr), times,
-                        np.append(0.0, times[:-1]), first, c, b)
+    one = np.zeros(len(times), dtype=np.int64)
+    x, y, theta = poses(np.array([[0.2], [-0.1], [0.5]]), np.array([[wl], [-wl], [tl]]),
+                        np.array([[wr], [-wr], [tr]]), one, times, np.append(0.0, times[:-1]), c, b)
     assert np.column_stack((x, y, theta)) == pytest.approx(np.array(expected), abs=1e-13)
     assert math.isclose(theta[-1], 0.5 + c / b * (right.angle - left.angle), abs_tol=1e-13)
 

@@ -36,6 +36,7 @@ from nxtemu.brick.tasks import TaskControl
 from nxtemu.brick.tetrix import TetrixControllers
 from nxtemu.brick.timeline import Timeline
 from nxtemu.brick.trace import TraceRecorder
+from nxtemu.brick.trace_samples import DeferredSamples
 from nxtemu.lang.intrinsics import DEVICES, DeviceVar
 from nxtemu.numeric.cstrings import fit_text
 from nxtemu.robot.world import EMPTY_WORLD, World
@@ -87,6 +88,7 @@ class Brick:
         self.rng = _random.Random(seed)
         self._recorder: TraceRecorder | None = None
         self._timeline: Timeline | None = None
+        self._implied: DeferredSamples | None = None  # the recorder's log, when samples are implied
         # FTC: the HiTechnic controllers (configured from the program's pragmas) and the field
         self.tetrix = TetrixControllers(drivetrain, self.now_ns, self.synced_now, self.warnings.once)
         self.motors.tetrix = self.tetrix
@@ -147,28 +149,24 @@ class Brick:
         period (nxtemu.brick.trace_samples); otherwise each sample is taken by `sample`."""
         deferred = self._recorder.deferred if self._recorder is not None else None
         self.motors.sample = self.sample
+        self.motors.log = self._implied = None
         if deferred is not None:
             deferred.implicit = not deferred.watch and self._timeline is None
             if deferred.implicit:
                 self.motors.sample = deferred.row
+                self.motors.log = self._implied = deferred
 
     def sync(self, t_ns: int) -> None:
         """Bring the drivetrain to time t (never backwards), taking the trace's samples on the
         way."""
         recorder = self._recorder
         if recorder is not None and recorder.next_ns <= t_ns:
-            d, period, deferred = self.drivetrain, recorder.period_ns, recorder.deferred
-            implied = deferred is not None and deferred.implicit
-            if implied and d.firmware.next_event > t_ns / 1e9:
+            implied = self._implied
+            if implied is not None and self.drivetrain.firmware.next_event > t_ns / 1e9:
                 # nothing changes before t_ns: the samples due are the present piece's
-                recorder.next_ns = deferred.periodic(recorder.next_ns, t_ns)
-            while recorder.next_ns <= t_ns:
-                self._advance(recorder.next_ns)
-                if implied:
-                    deferred.periodic(recorder.next_ns, recorder.next_ns)
-                else:
-                    self.sample(recorder.next_ns)
-                recorder.next_ns += period
+                recorder.next_ns = implied.periodic(recorder.next_ns, t_ns)
+            else:
+                self._take_samples(recorder, t_ns)
         t = t_ns / 1e9  # _advance, written out (this runs at every event), and advance_to with
         d = self.drivetrain  # it when the firmware has no instant before t: the same clock
         if t > d.time:
@@ -176,6 +174,18 @@ class Brick:
                 d.advance_to(t)
             else:
                 d.time = t
+
+    def _take_samples(self, recorder: TraceRecorder, t_ns: int) -> None:
+        """The samples due up to t_ns, the drivetrain brought to each (through the firmware's
+        instants before it)."""
+        implied = self._implied
+        while recorder.next_ns <= t_ns:
+            self._advance(recorder.next_ns)
+            if implied is not None:
+                implied.periodic(recorder.next_ns, recorder.next_ns)
+            else:
+                self.sample(recorder.next_ns)
+            recorder.next_ns += recorder.period_ns
 
     def _advance(self, t_ns: int) -> None:
         t = t_ns / 1e9

@@ -371,16 +371,17 @@ class Drivetrain:
         speeds the plant started its piece with (DiffDrive.advance). Each motor's target at a
         power is worked out once."""
         motors = (*self._motors, *self._wheels)
-        known: list[dict] = [{} for _ in motors]
+        inputs = np.array([snap.inputs for snap in snaps], dtype=np.float64)  # power, coast a motor
         targets = np.empty((len(snaps), 2 * len(motors)))
-        for row, snap in zip(targets, snaps):
-            inputs = snap.inputs
-            for i, (motor, seen) in enumerate(zip(motors, known)):
-                key = inputs[2 * i], inputs[2 * i + 1]
-                target = seen.get(key)
-                if target is None:
-                    target = seen[key] = motor.target(*key)
-                row[2 * i], row[2 * i + 1] = target
+        for i, motor in enumerate(motors):
+            if i >= len(self._motors) and motor in self._motors:  # a wheel that is a port: its targets
+                targets[:, 2 * i:2 * i + 2] = targets[:, 2 * self._motors.index(motor):][:, :2]
+                continue
+            # a key a (power, coast): powers are within +-100
+            own = inputs[:, 2 * i:2 * i + 2]
+            _, first, each = np.unique(own[:, 0] + 1000.0 * own[:, 1], return_index=True, return_inverse=True)
+            found = [motor.target(power, bool(coast)) for power, coast in own[first].tolist()]
+            targets[:, 2 * i:2 * i + 2] = np.array(found)[each]
         w_ss, tau = targets[:, 0::2], targets[:, 1::2]
         a = np.concatenate((points[:, SPEEDS::PORT_FIELDS], points[:, 5:7]), axis=1) - w_ss
         gains = np.array((1.0,) * len(self._motors) + self.plant.ground_gains(self._slip()))

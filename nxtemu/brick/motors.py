@@ -13,6 +13,7 @@ from nxtemu.brick.drivetrain import Drivetrain
 from nxtemu.brick.motor_control import POWER_LIMIT, RUN_IDLE, SPEED_REGULATED, pwm
 from nxtemu.brick.tetrix import TetrixControllers
 from nxtemu.brick.trace import TraceRecorder
+from nxtemu.brick.trace_samples import DeferredSamples
 from nxtemu.errors import NxtRuntimeError
 from nxtemu.lang.intrinsics.tetrix import NXT_MOTORS
 from nxtemu.numeric.values import wrap32
@@ -33,6 +34,9 @@ class MotorPorts:
         self.synced_now = synced_now  # brings the drivetrain to now; returns now in ns
         self.sample = sample  # takes the trace's sample at a time in ns
         self.tracing = False  # the brick's recorder is set (sample does nothing without one)
+        # the trace's log when a command's row goes straight to it (DeferredSamples.row, whose
+        # common case set_power writes out: nothing new since the last entry)
+        self.log: DeferredSamples | None = None
         self.powers = [0, 0, 0]  # as written
         self.encoder_targets = [0, 0, 0]
         self.saturated = [False, False, False]  # the last command on each port was clamped
@@ -117,7 +121,13 @@ class MotorPorts:
         else:
             self.saturated[port] = d.set_power(port, power)
         if self.tracing:
-            self.sample(now)
+            log = self.log
+            if log is not None and d._snapshot is log.snap and self.saturated == log.flags:
+                log.motor_time = d.motor_time  # DeferredSamples.row, written out
+                log.times.append(now)
+                log.motor_times.append(log.motor_time)
+            else:
+                self.sample(now)
 
     def encoder(self, port: int) -> int:
         if port >= NXT_MOTORS:

@@ -22,7 +22,7 @@ import numpy as np
 
 from nxtemu.robot.plant_samples import motor_states, poses
 
-BLOCK = 2048  # samples held before they are evaluated: a block's arrays stay in the caches
+BLOCK = 8192  # samples held before they are evaluated
 PORTS = 3
 # A snapshot's point: motor time, plant time, x, y, theta, the wheels' speeds where the plant's
 # piece began; then per port its angle, speed, direction, encoder zero and offset.
@@ -240,62 +240,39 @@ class DeferredSamples:
         which = which.astype(np.int64)  # each row's snapshot
         snaps = self.snaps
         self.drive.settle_plant()  # the snapshots' poses, worked out with the plant's pending pieces
-        points = np.array([snap.point for snap in snaps], dtype=np.float64)
-        laws = self.drive.laws(snaps, points)
-        point = points.T[:, which]  # a field a line, a row a column
-        s, s_plant = t - point[0], t - point[1]
-        # at rest, a row is its snapshot's point (as a plant and motors brought to it: + 0.0)
-        pose = point[2:5] + np.where(s_plant > 0.0, 0.0, -0.0)
-        angle, speed = point[_POINT::PORT_FIELDS].copy(), point[SPEEDS::PORT_FIELDS].copy()
-        moving = np.flatnonzero(_moving(points, laws)[which])
-        if len(moving):
-            rows = moving if len(moving) < len(t) else slice(None)
-            carry = self.carry if moving[0] == 0 and which[0] == 0 else None
-            pose[:, rows], angle[:, rows], speed[:, rows] = self._motion(
-                s[rows], s_plant[rows], point[:, rows], laws.T[:, which[rows]], motor_time[rows],
-                which[rows], carry)
-        self.carry = (s_plant[-1], s[-1], pose[0, -1], pose[1, -1]) if which[-1] == len(snaps) - 1 else None
-        direction, zero, offset = (point[_POINT + k::PORT_FIELDS] for k in range(2, PORT_FIELDS))
-        degrees = direction * np.degrees(angle - zero)
-        # Motor.encoder: the count, or exact degrees
-        encoder = np.floor(degrees + offset + 1e-9).astype(np.int64) if self.quantised else degrees + 0
-        speed = direction * speed
+        points = np.array([snap.point for snap in snaps], dtype=np.float64).T  # a field a line
+        laws = self.drive.laws(snaps, points.T).T  # (w_ss, a, tau) a line each, ports then wheels
+        s, s_plant = t - points[0, which], t - points[1, which]
+        # each row's step starts at the row before in its snapshot (the last block's last for the
+        # first, if it goes on in it), or where a motor was brought forward since
+        first = np.empty(len(t), dtype=bool)
+        first[0] = True
+        np.not_equal(which[1:], which[:-1], out=first[1:])
+        before, before_plant = np.roll(s, 1), np.roll(s_plant, 1)
+        carry = self.carry if which[0] == 0 else None
+        if carry is not None:
+            before_plant[0], before[0] = carry[:2]
+            first[0] = False
+        before[first], before_plant[first] = 0.0, 0.0
+        since = np.maximum(before, motor_time - points[0, which])
+        c, b = self.geometry
+        wheels = 3 * PORTS
+        pose = poses(points[2:5], laws[wheels:wheels + 3], laws[wheels + 3:], which, s_plant,
+                     before_plant, c, b, None if carry is None else carry[2:])
+        self.carry = (s_plant[-1], s[-1], pose[0][-1], pose[1][-1]) if which[-1] == len(snaps) - 1 else None
         powers = np.array([snap.powers for snap in snaps]).T[:, which]  # int64 unless one is a float
         flags = flags.T.astype(np.int8)
         columns: list = [t, *pose]
         for p in range(PORTS):
-            columns += [powers[p], speed[p], encoder[p], flags[p]]
+            angle0, speed0, direction, zero, offset = points[_POINT + PORT_FIELDS * p:][:PORT_FIELDS]
+            angle, speed = motor_states(angle0, speed0, *laws[3 * p:3 * p + 3], which, s, since)
+            direction = direction[which]
+            degrees = direction * np.degrees(angle - zero[which])
+            # Motor.encoder: the count, or exact degrees
+            encoder = (np.floor(degrees + offset[which] + 1e-9).astype(np.int64) if self.quantised
+                       else degrees + 0)
+            columns += [powers[p], direction * speed, encoder, flags[p]]
         if self.watch:
             watched = np.array(self.watched, dtype=float).reshape(-1, len(self.watch))
             columns += list(watched.T)
         return columns
-
-    def _motion(self, s, s_plant, point, laws, motor_time, which, carry) -> tuple[np.ndarray, ...]:
-        """The pose, the ports' angles and their speeds (a line each) at rows where something
-        moves: `s` and `s_plant` after their snapshot's motor and plant times, `point` and
-        `laws` a field a line, `carry` where the block before ended if the first row goes on in
-        its snapshot."""
-        first = np.append(True, which[1:] != which[:-1])
-        # each row's step starts at the row before in its snapshot (at the last block's last)
-        before_plant, before = np.roll(s_plant, 1), np.roll(s, 1)
-        start = point[2:4].copy()  # where the pose adds up from: the snapshot's
-        head = first.copy()
-        if carry is not None:
-            before_plant[0], before[0], start[0, 0], start[1, 0] = carry
-            head[0] = False
-        c, b = self.geometry
-        wheels = 3 * PORTS
-        pose = poses(point[2:5], laws[wheels:wheels + 3], laws[wheels + 3:], s_plant,
-                     np.where(head, 0.0, before_plant), first, c, b, start)
-        # a motor brought to each sample and event starts each step from the latest of them
-        since = np.maximum(np.where(head, 0.0, before), motor_time - point[0])
-        angle, speed = motor_states(point[_POINT::PORT_FIELDS], point[SPEEDS::PORT_FIELDS],
-                                    laws[0:wheels:3], laws[1:wheels:3], laws[2:wheels:3], s, since)
-        return np.array(pose), angle, speed
-
-
-def _moving(points: np.ndarray, laws: np.ndarray) -> np.ndarray:
-    """Whether anything moves after each snapshot: a port driven, turning or slowing down
-    (Motor.advance leaves one at rest with nothing to drive it), or a wheel on the ground."""
-    driven = (laws.reshape(len(laws), -1, 3)[:, :, :2] != 0.0).any(axis=(1, 2))  # a w_ss or an a
-    return driven | (points[:, SPEEDS::PORT_FIELDS] != 0.0).any(axis=1)

@@ -1,17 +1,24 @@
-"""The motors' and the plant's state at many instants of one piece of constant power at once.
+"""The motors' and the plant's state at many instants of pieces of constant power at once.
 
 A trace samples the run every period, and at each motor command; bringing the motors and the
 plant to each sample (nxtemu.brick.drivetrain) would cost a piece of integration per sample and
-change where the run's own pieces begin. Instead the drivetrain hands the trace a snapshot of
-its state (a first-order motor and first-order wheels, which have closed forms: nxtemu.robot.motor,
-nxtemu.robot.plant) and the samples are evaluated here, a block of rows at a time, with numpy:
-the same formulas as Motor.advance's direct path and DiffDrive.advance (arcs once the transients
-are gone, Gauss-Legendre quadrature before). The motors' states and the heading are closed forms
-from the snapshot; x and y add up each sample's step from the one before. The values agree with
-stepwise evaluation to round-off.
+change where the run's own pieces begin. Instead the drivetrain hands the trace snapshots of
+its state (first-order motors and first-order wheels, which have closed forms: nxtemu.robot.motor,
+nxtemu.robot.plant), and the samples are evaluated here, a block of rows at a time, with numpy:
+the same formulas as Motor.advance's direct path and DiffDrive.advance. A transient is followed
+until its remaining angle falls below SETTLED_RAD, as the motor drops it; from then on a motor
+turns at constant speed and the robot moves on an exact arc (both worked out from the instant
+the transient is gone, once a snapshot), so a robot at rest or driving steadily costs a few
+operations a row. While a transient lasts, the motors' states and the heading are closed forms
+from the snapshot, and x and y add up each sample's step from the one before (Gauss-Legendre),
+as the plant would if brought to each sample. The values agree with stepwise evaluation to
+round-off.
 
-Every argument is an array with a value per row (or a scalar for all): s is the time since the
-snapshot [s]; a row with s == 0 is the snapshot's state itself, as a sample taken there reads it.
+The arguments come in two kinds: a snapshot's values (its state and its laws), an array with a
+value a snapshot, and a row's, an array with a value a row: `which` (the row's snapshot), `s`
+(the time since the snapshot [s]: a row with s == 0 is the snapshot's state itself, as a sample
+taken there reads it) and `since` (where the step to the row starts: the row before in the same
+snapshot, or later if the motors were brought forward between).
 """
 
 from __future__ import annotations
@@ -36,6 +43,13 @@ def _safe(a, tau):
     return np.where(a != 0.0, tau, 1.0)
 
 
+def settle_times(a, tau):
+    """Segment.settles from 0, tau made _safe: when each transient's remaining angle falls below
+    SETTLED_RAD (0 without one)."""
+    remaining = np.maximum(np.abs(a) * tau, SETTLED_RAD)
+    return tau * np.log(remaining / SETTLED_RAD)
+
+
 def _lag(x, decay):
     """x - (1 - exp(-x)) >= 0, as nxtemu.robot.motor's, from decay = exp(-x) (numpy's exp is
     vectorised, its expm1 is not): above 1e-3 the lag is over 5e-7, so exp's absolute error
@@ -56,41 +70,35 @@ def _angle(w_ss, a, tau, s, decay=None):
     return (w_ss + a) * s - a * tau * _lag(x, np.exp(-x) if decay is None else decay)
 
 
-def _speed(w_ss, a, tau, s):
-    """Segment.speed from 0, tau made _safe."""
-    return w_ss + a * np.exp(-s / tau)
+def motor_states(angle0, speed0, w_ss, a, tau, which, s, since) -> tuple[np.ndarray, np.ndarray]:
+    """A first-order motor's angle and speed at each row: from its snapshot's angle0 and speed0
+    toward w_ss with time constant tau, a = speed0 - w_ss (0 once settled: Segment.approach).
 
-
-def motor_states(angle0, speed0, w_ss, a, tau, s, since) -> tuple[np.ndarray, np.ndarray]:
-    """A first-order motor's angle and speed s after a snapshot (angle0, speed0), driven toward
-    w_ss with time constant tau; a = speed0 - w_ss, 0 once settled (Segment.approach).
-
-    `since` is where the motor, brought to each sample and event, would start the step to s:
-    it drops its transient once it starts a step below SETTLED_RAD, and from then on runs at
-    w_ss exactly, which the speed shows. Given 2-d, the ports are side by side, a line each
-    (s and since a value a row): a port whose every row is at rest is left as it is, unworked."""
-    values = (angle0, speed0, w_ss, a, tau, s, since)
-    angle0, speed0, w_ss, a, tau, s, since = np.broadcast_arrays(*(np.asarray(v, float) for v in values))
-    still = (s <= 0.0) | ((a == 0.0) & (speed0 == 0.0) & (w_ss == 0.0))  # Motor.advance: unmoved
-    angle, speed = angle0.copy(), speed0.copy()
-    moves = np.flatnonzero(~still.all(axis=1)) if still.ndim == 2 else slice(None)
-    still, w_ss, a, s, since = (v[moves] for v in (still, w_ss, a, s, since))
-    tau = _safe(a, tau[moves])
-    left = (w_ss + a * np.exp(-since / tau)) - w_ss  # the transient where the step starts
-    transient = (a != 0.0) & (np.abs(left) * tau >= SETTLED_RAD)
-    decay = np.exp(-s / tau)  # -s / tau is -(s / tau), bit for bit
-    moved = angle0[moves] + _angle(w_ss, a, tau, s, decay)
-    turning = np.where(transient, w_ss + a * decay, w_ss + 0.0 * s)
-    angle[moves] = np.where(still, angle0[moves], moved)
-    speed[moves] = np.where(still, speed0[moves], turning)
+    A motor brought to each sample and event drops its transient once it starts a step from
+    `since` past the transient's settling time (Motor.advance), and from then on turns at
+    w_ss exactly: from the angle it has there, worked out once a snapshot. A motor at rest
+    with nothing to drive it stays as it is."""
+    angle, speed = angle0[which], speed0[which]
+    still = (a == 0.0) & (speed0 == 0.0) & (w_ss == 0.0)  # Motor.advance: unmoved
+    rows = np.flatnonzero((s > 0.0) & ~still[which])
+    if not len(rows):
+        return angle, speed
+    tau = _safe(a, tau)
+    settle = settle_times(a, tau)
+    snap = which[rows]
+    late = since[rows] >= settle[snap]
+    if late.any():
+        settled = angle0 + _angle(w_ss, a, tau, settle)
+        at, there = rows[late], snap[late]
+        angle[at] = settled[there] + w_ss[there] * (s[at] - settle[there])
+        speed[at] = w_ss[there] + 0.0 * s[at]
+        rows, snap = rows[~late], snap[~late]
+    if len(rows):
+        w, a, tau, t = w_ss[snap], a[snap], tau[snap], s[rows]
+        decay = np.exp(-t / tau)  # -t / tau is -(t / tau), bit for bit
+        angle[rows] = angle0[snap] + _angle(w, a, tau, t, decay)
+        speed[rows] = w + a * decay
     return angle, speed
-
-
-def _settles(a, tau):
-    """Segment.settles from 0, tau made _safe: when the transient's remaining angle falls below
-    SETTLED_RAD (0 without one)."""
-    remaining = np.maximum(np.abs(a) * tau, SETTLED_RAD)
-    return tau * np.log(remaining / SETTLED_RAD)
 
 
 def _sinc(u):
@@ -98,47 +106,81 @@ def _sinc(u):
     return np.where(small, 1.0 - u * u / 6.0, np.sin(u) / np.where(small, 1.0, u))
 
 
-def poses(pose0, left, right, s, since, first, c: float, b: float, start=None) -> tuple[np.ndarray, ...]:
-    """The pose s after a snapshot at pose0 = (x0, y0, theta0) while the wheels' ground speeds
-    follow left = (w_ss, a, tau) and right (first-order, as DiffDrive.advance scales them), on a
-    robot of wheel radius c and axle b: x, y, theta.
-
-    The rows of one snapshot follow each other, in time, from a row marked `first`; `since` is
-    the s of the row before in the same snapshot (0 for its first). The heading is closed form;
-    x and y add up the rows' increments in turn, as the plant would if brought to each row, so
-    that a long transient costs a panel or two a row, not its length: from `start` = (x, y) at
-    each `first` row's `since` (default x0 and y0, with since 0)."""
-    start = pose0[:2] if start is None else start
-    values = (*pose0, *left, *right, s, since, *start)
-    rows = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in values))
-    _, _, theta0, wl, al, tl, wr, ar, tr, s, since, x0, y0 = rows
-    tl, tr = _safe(al, tl), _safe(ar, tr)
-    wheels = (wl, al, tl, wr, ar, tr)
-    settled = np.maximum(_settles(al, tl), _settles(ar, tr))
-    qx, qy = _quadrature(np.minimum(since, settled), np.minimum(s, settled), theta0, wheels, c, b)
-    # then exact arcs, as DiffDrive._arc, from where the transients are gone
-    arc_from = np.maximum(since, settled)
-    h = np.maximum(s - arc_from, 0.0)
+def _arcs(x, y, theta, wl, wr, h, c: float, b: float) -> tuple[np.ndarray, ...]:
+    """The pose h after (x, y, theta) on the exact arc of ground speeds wl and wr (DiffDrive._arc)."""
     turn = c * (wr - wl) / b * h
     chord = c * (wl + wr) / 2.0 * h * _sinc(turn / 2.0)
-    heading = _heading(theta0, wheels, s, c / b)
-    # the arc starts at the row before (its heading, worked out already) or where it settles
-    start = np.roll(heading, 1)
-    there = np.flatnonzero(first | (arc_from != np.roll(s, 1)))
-    start[there] = _heading(theta0[there], tuple(w[there] for w in wheels), arc_from[there], c / b)
-    dx = qx + chord * np.cos(start + turn / 2.0)
-    dy = qy + chord * np.sin(start + turn / 2.0)
-    theta = np.where(s > 0.0, heading, theta0)
-    return _chain(x0, dx, first, s), _chain(y0, dy, first, s), theta
+    middle = theta + turn / 2.0
+    return x + chord * np.cos(middle), y + chord * np.sin(middle), theta + turn
+
+
+def poses(pose0, left, right, which, s, since, c: float, b: float,
+          carry: tuple[float, float] | None = None) -> tuple[np.ndarray, ...]:
+    """The pose at each row, x, y and theta, from its snapshot's pose0 = (x0, y0, theta0) while
+    the wheels' ground speeds follow left = (w_ss, a, tau) and right (first-order, as
+    DiffDrive.advance scales them), on a robot of wheel radius c and axle b.
+
+    While a transient lasts the heading is closed form, and x and y add up the rows' steps in
+    turn, each from `since` (the row before in the same snapshot, 0 for its first), as the plant
+    would if brought to each row, so that a long transient costs a panel or two a row, not its
+    length. The sums start from the snapshot's x0 and y0, or, for the first row if it goes on
+    from a row before its block (since > 0), from `carry`, the (x, y) there. Once both
+    transients are gone the robot is on an exact arc, from its pose at that instant (worked out
+    once a snapshot)."""
+    (x0, y0, theta0), (wl, al, tl), (wr, ar, tr) = pose0, left, right
+    at_rest = np.where(s > 0.0, 0.0, -0.0)  # a plant brought to a row adds 0.0, as it does here
+    x, y, theta = x0[which] + at_rest, y0[which] + at_rest, theta0[which] + at_rest
+    still = (wl == 0.0) & (wr == 0.0) & (al == 0.0) & (ar == 0.0)
+    rows = np.flatnonzero((s > 0.0) & ~still[which])
+    if not len(rows):
+        return x, y, theta
+    tl, tr = _safe(al, tl), _safe(ar, tr)
+    wheels = (wl, al, tl, wr, ar, tr)
+    settle = np.maximum(settle_times(al, tl), settle_times(ar, tr))
+    snap = which[rows]
+    late = s[rows] >= settle[snap]
+    if late.any():
+        at, there = rows[late], snap[late]
+        gone = np.unique(there)  # the snapshots whose transients end here: their poses then
+        star = np.empty((3, len(x0)))
+        star[:, gone] = _pose_at(x0[gone], y0[gone], theta0[gone], tuple(w[gone] for w in wheels),
+                                 settle[gone], c, b)
+        rest = (wl == 0.0) & (wr == 0.0)  # stopped once settled: where it stopped, + 0.0 as an arc of 0
+        stopped = rest[there]
+        if stopped.any():
+            x[at[stopped]], y[at[stopped]], theta[at[stopped]] = star[:, there[stopped]] + 0.0
+            at, there = at[~stopped], there[~stopped]
+        x[at], y[at], theta[at] = _arcs(star[0, there], star[1, there], star[2, there], wl[there],
+                                        wr[there], s[at] - settle[there], c, b)
+        rows, snap = rows[~late], snap[~late]
+    if len(rows):
+        t, t0 = s[rows], since[rows]
+        near = tuple(w[snap] for w in wheels)
+        qx, qy = _quadrature(t0, t, theta0[snap], near, c, b)
+        first = t0 == 0.0
+        first[0] = True
+        start_x, start_y = x0[snap], y0[snap]
+        if t0[0] > 0.0:  # the first row goes on from the block before
+            start_x, start_y = start_x.copy(), start_y.copy()
+            start_x[0], start_y[0] = carry
+        x[rows], y[rows] = _chain(start_x, qx, first), _chain(start_y, qy, first)
+        theta[rows] = _heading(theta0[snap], near, t, c / b)
+    return x, y, theta
+
+
+def _pose_at(x0, y0, theta0, wheels, t, c: float, b: float) -> tuple[np.ndarray, ...]:
+    """The pose at t after (x0, y0, theta0), each a value a snapshot, in one quadrature."""
+    qx, qy = _quadrature(np.zeros(t.shape), t, theta0, wheels, c, b)
+    return x0 + qx, y0 + qy, _heading(theta0, wheels, t, c / b)
 
 
 _SHORT_RUN = 32  # rows of a run added up in the table; a longer run is added up on its own
 
 
-def _chain(start, steps, first, s):
+def _chain(start, steps, first):
     """start + steps[0] + steps[1] + ... added in turn over each run of rows from a `first`
-    (which holds the run's start), the sum after each step; a row at s == 0 is the start.
-    Short runs are laid side by side, one a line, so that one cumsum adds each in its order."""
+    (which holds the run's start), the sum after each step. Short runs are laid side by side,
+    one a line, so that one cumsum adds each in its order."""
     heads = np.flatnonzero(first)
     lengths = np.diff(np.append(heads, len(steps)))
     run = np.repeat(np.arange(len(heads)), lengths)  # each row's run
@@ -151,7 +193,7 @@ def _chain(start, steps, first, s):
     sums[short] = np.cumsum(table, axis=1)[run[short], place[short]]
     for head, length in zip(heads[lengths > _SHORT_RUN].tolist(), lengths[lengths > _SHORT_RUN].tolist()):
         sums[head:head + length] = np.cumsum(np.append(start[head], steps[head:head + length]))[1:]
-    return np.where(s > 0.0, sums, start)
+    return sums
 
 
 def _heading(theta0, wheels, t, k: float):
@@ -165,15 +207,14 @@ def _quadrature(t0, t1, theta0, wheels, c: float, b: float) -> tuple[np.ndarray,
     and in tau as DiffDrive._quadrature's (4 nodes on shorter panels); rows are grouped by their
     number of panels."""
     qx, qy = np.zeros(t0.shape), np.zeros(t0.shape)
-    some = np.flatnonzero(t1 > t0)  # the rows with a transient left in their step
+    some = np.flatnonzero(t1 > t0)
     if not len(some):
         return qx, qy
     t0, t1, theta0 = t0[some], t1[some], theta0[some]
     wl, al, tl, wr, ar, tr = (w[some] for w in wheels)
     span = t1 - t0
-    # an exponential is monotone, so the fastest speed is at an end
-    fastest = (np.maximum(np.abs(_speed(wl, al, tl, t0)), np.abs(_speed(wl, al, tl, t1)))
-               + np.maximum(np.abs(_speed(wr, ar, tr, t0)), np.abs(_speed(wr, ar, tr, t1))))
+    # an exponential is monotone, so no speed is faster than at the start (w_ss + a) or the end (w_ss)
+    fastest = (np.maximum(np.abs(wl + al), np.abs(wl)) + np.maximum(np.abs(wr + ar), np.abs(wr)))
     limit = np.full(span.shape, np.inf)
     limit = np.where(al != 0.0, np.minimum(limit, MAX_TRANSIENT_PER_PANEL * tl), limit)
     limit = np.where(ar != 0.0, np.minimum(limit, MAX_TRANSIENT_PER_PANEL * tr), limit)
