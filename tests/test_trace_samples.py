@@ -14,7 +14,7 @@ from nxtemu.brick.trace_samples import BLOCK
 from nxtemu.robot.config import PAPER_ROBOT
 from nxtemu.robot.motor import Motor
 from nxtemu.robot.plant import DiffDrive
-from nxtemu.robot.plant_samples import motor_states, poses
+from nxtemu.robot.plant_samples import _chain, port_columns, poses
 from nxtemu.robot.pose import Pose
 
 # Odometry on the encoders, motor writes every 30 ms (most of them the power already applied),
@@ -142,13 +142,35 @@ def test_motor_states_follow_the_motor_stepwise():
         motor.advance(0.01)
         angles.append(motor.angle)
         speeds.append(motor.speed)
-    one = np.zeros(len(times), dtype=np.int64)  # every row in the one snapshot
-    angle, speed = motor_states(*np.array([[0.0], [0.0], [w_ss], [-w_ss], [tau]]), one, times,
-                                np.append(0.0, times[:-1]))
-    assert angle == pytest.approx(angles, rel=1e-13, abs=1e-13)
+    one = np.array([len(times)])  # every row in the one snapshot
+    laws = np.array([[0.0], [0.0], [w_ss], [-w_ss], [tau], [1.0], [0.0], [0.0]])  # and its port
+    speed, degrees = port_columns(*laws, one, times, np.append(0.0, times[:-1]), False)
+    assert degrees == pytest.approx(np.degrees(angles), rel=1e-13, abs=1e-11)
     assert speed == pytest.approx(speeds, rel=1e-13)
     settled = np.array(speeds) == w_ss  # stepwise, the transient is dropped below SETTLED_RAD
     assert settled.any() and np.array_equal(speed == w_ss, settled)
+    # reversed, reset at the 100th row, with an offset: the counts Motor.count gives there
+    motor.direction, motor._zero, motor.encoder_offset = -1, angles[99], 0.4
+    laws[5:] = [[-1.0], [angles[99]], [0.4]]
+    _, counts = port_columns(*laws, one, times, np.append(0.0, times[:-1]), True)
+    assert counts.dtype == np.int64 and counts.tolist() == [motor.count(angle) for angle in angles]
+    assert counts[99] == 0 and counts[-1] < -1000
+
+
+def test_a_stopped_motor_holds_one_count():
+    """Braked from full speed, a motor's transient is followed until it is gone; from then on
+    it reads the same count and speed 0.0 at every row, as a motor brought to each does."""
+    motor = Motor(PAPER_ROBOT)
+    w0 = motor.target(100, False)[0]
+    motor.speed = w0
+    w_ss, tau = motor.target(0, False)
+    times = np.arange(1, 401) * 0.01
+    laws = np.array([[0.0], [w0], [w_ss], [w0 - w_ss], [tau], [1.0], [0.0], [0.0]])
+    speed, count = port_columns(*laws, np.array([len(times)]), times,
+                                np.append(0.0, times[:-1]), True)
+    stopped = speed == 0.0
+    assert stopped[-1] and not stopped[0] and np.array_equal(stopped, np.cumsum(stopped) > 0)
+    assert len(set(count[stopped].tolist())) == 1 and count[stopped][0] == count[-1] > 0
 
 
 def test_poses_follow_the_plant_stepwise():
@@ -164,11 +186,31 @@ def test_poses_follow_the_plant_stepwise():
         left.advance(0.013)
         right.advance(0.013)
     c, b = PAPER_ROBOT.wheel_radius, PAPER_ROBOT.axle_length
-    one = np.zeros(len(times), dtype=np.int64)
+    one = np.array([len(times)])
     x, y, theta = poses(np.array([[0.2], [-0.1], [0.5]]), np.array([[wl], [-wl], [tl]]),
                         np.array([[wr], [-wr], [tr]]), one, times, np.append(0.0, times[:-1]), c, b)
     assert np.column_stack((x, y, theta)) == pytest.approx(np.array(expected), abs=1e-13)
     assert math.isclose(theta[-1], 0.5 + c / b * (right.angle - left.angle), abs_tol=1e-13)
+
+
+def test_the_pose_sums_add_each_run_of_rows_in_turn():
+    """x and y add up a row's step after another, from each run's start, bit for bit as a loop
+    does (so where a block splits a run changes nothing), for runs of every class of length."""
+    rng = np.random.default_rng(1)
+    lengths = np.concatenate([rng.integers(1, 9, 50), rng.integers(9, 65, 20), rng.integers(65, 513, 5),
+                              [600, 1500]])
+    rng.shuffle(lengths)
+    heads = np.cumsum(lengths) - lengths
+    first = np.zeros(lengths.sum(), dtype=bool)
+    first[heads] = True
+    steps, start = rng.standard_normal(len(first)) * 1e-3, rng.standard_normal(len(first))
+    expected = []
+    for head, length in zip(heads, lengths):
+        total = start[head]
+        for step in steps[head:head + length]:
+            total = total + step
+            expected.append(total)
+    assert np.array_equal(_chain(start, steps, first), expected)
 
 
 def test_columns_given_as_arrays_are_stored_as_rows_appended_one_by_one():

@@ -29,7 +29,7 @@ from nxtemu.robot.collision import WallGuard
 from nxtemu.robot.config import PAPER_ROBOT, PORTS, RobotConfig, WheelConfig
 from nxtemu.robot.motor import SETTLED_RAD, Motor, Segment, SpeedProfile
 from nxtemu.robot.plant import DiffDrive
-from nxtemu.robot.plant_batch import advance_pieces
+from nxtemu.robot.plant_batch import FIELDS, advance_pieces, as_table
 from nxtemu.robot.pose import Pose
 
 # Pieces integrated one by one up to this many (numpy's fixed cost is more than a few pieces'
@@ -303,7 +303,7 @@ class Drivetrain:
                                    (slip_l, slip_r))
                      for dt, w_l, a_l, tau_l, _, w_r, a_r, tau_r, _, slip_l, slip_r in pending]
         else:
-            poses = advance_pieces(plant.pose, np.array(pending), self.robot.wheel_radius,
+            poses = advance_pieces(plant.pose, as_table(pending, FIELDS), self.robot.wheel_radius,
                                    self.robot.axle_length).tolist()
             plant.pose = Pose(*poses[-1])
         for count, snap in self._waiting:  # their poses, where the plant was when they were taken
@@ -371,7 +371,7 @@ class Drivetrain:
         speeds the plant started its piece with (DiffDrive.advance). Each motor's target at a
         power is worked out once."""
         motors = (*self._motors, *self._wheels)
-        inputs = np.array([snap.inputs for snap in snaps], dtype=np.float64)  # power, coast a motor
+        inputs = as_table([snap.inputs for snap in snaps], 2 * len(motors))  # power, coast a motor
         targets = np.empty((len(snaps), 2 * len(motors)))
         for i, motor in enumerate(motors):
             if i >= len(self._motors) and motor in self._motors:  # a wheel that is a port: its targets

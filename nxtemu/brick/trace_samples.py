@@ -15,12 +15,12 @@ apart in its 9th digit), and a traced run's own results are exactly the untraced
 from __future__ import annotations
 
 import math
-from array import array
 from typing import Callable, Protocol
 
 import numpy as np
 
-from nxtemu.robot.plant_samples import motor_states, poses
+from nxtemu.robot.plant_batch import as_table
+from nxtemu.robot.plant_samples import port_columns, poses
 
 BLOCK = 8192  # samples held before they are evaluated
 PORTS = 3
@@ -29,6 +29,7 @@ PORTS = 3
 _POINT = 7
 PORT_FIELDS = 5
 SPEEDS = _POINT + 1  # the first port's speed
+_FIELDS = _POINT + PORTS * PORT_FIELDS  # a point's values
 
 
 
@@ -82,11 +83,11 @@ class DeferredSamples:
 
     A sample of its own (a motor command's, the end's, or each one when something is read at
     every sample) is a row: its time and the motor time (where a motor brought forward would
-    have dropped a settled transient), two typed arrays, with the watched values. The periodic
+    have dropped a settled transient), two lists, with the watched values. The periodic
     samples are implied by the period. What rows and implied samples share, the snapshot and
     the saturation flags (and the motor time of implied samples), is an entry written only
     where it changes: before a row, or as a mark before the implied samples from its time on.
-    A row costs two appends and allocates nothing the garbage collector would walk.
+    A row costs two appends of values that exist already (MotorPorts.set_power makes them).
 
     A block goes on where the one before ended (the pose, the last sample's time in its
     snapshot), so where the blocks split the run changes nothing in the values."""
@@ -104,8 +105,10 @@ class DeferredSamples:
         # periodic samples implied by the period; False when something is read at each (the
         # watched variables here, the replay's timeline: the brick sets it), so that each is a row
         self.implicit = not watch
-        self.times = array("q")  # the rows' times [ns]
-        self.motor_times = array("d")  # and the drivetrain's motor time at each
+        # the rows' times [ns] and the drivetrain's motor time at each: lists, whose append is a
+        # quarter of a typed array's (which parses its argument), of values that exist already
+        self.times: list[int] = []
+        self.motor_times: list[float] = []
         self.watched: list[float] = []  # len(watch) a row
         self.entries: list[tuple] = []
         self.snaps: list[Snapshot] = []  # the block's snapshots; an entry holds its index
@@ -195,7 +198,7 @@ class DeferredSamples:
         """The pending samples' columns (None: there are none), and a new block after them."""
         pending = len(self.times) + (self.taken_ns - self.start_ns) // self.period_ns * self.implicit
         columns = self._columns() if pending else None
-        self.times, self.motor_times, self.watched, self.entries = array("q"), array("d"), [], []
+        self.times, self.motor_times, self.watched, self.entries = [], [], [], []
         self.start_ns = self.taken_ns
         self.due_ns = self.start_ns + BLOCK * self.period_ns
         # the next block goes on from the latest snapshot, flags and motor time, before all
@@ -204,45 +207,63 @@ class DeferredSamples:
             self.entries.append((0, -2, 0, self.motor_time, *self.flags))
         return columns
 
-    def _rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def _rows(self) -> tuple[np.ndarray, ...]:
         """Each pending sample in order: its time [ns], its snapshot's index, the motor time and
-        the flags. An implied sample takes them from the latest row or mark before it."""
-        entries = np.array(self.entries, dtype=np.float64).reshape(-1, _ENTRY)
-        times = np.frombuffer(self.times, dtype=np.int64).astype(np.float64)
-        # the records, rows and entries, in the order they were written: entry e before row entries[e, 0]
-        at = entries[:, 0].astype(np.int64) + np.arange(len(entries))
-        is_entry = np.zeros(len(times) + len(entries), dtype=bool)
-        is_entry[at] = True
-        rows = np.flatnonzero(~is_entry)
-        state = entries[np.cumsum(is_entry) - 1]  # each record's latest entry
-        state[rows, 3] = np.frombuffer(self.motor_times, dtype=np.float64)
-        state[rows, 1] = 2.0 * times + 1.0
+        the flags (bit p for port p). A row takes its snapshot and flags from the latest entry
+        before it, an implied sample all three from the latest record, row or entry, before it.
+
+        The implied samples are a grid, so where each record falls among them is arithmetic:
+        its grid index, the first implied sample after it (a row or its entry at t comes after
+        the implied sample at t, which comes after a mark at t)."""
+        entries = as_table(self.entries, _ENTRY)
+        times = np.fromiter(self.times, dtype=np.int64, count=len(self.times))
+        row_mt = np.fromiter(self.motor_times, dtype=np.float64, count=len(self.times))
+        before = entries[:, 0].astype(np.int64)  # entry e comes before row before[e]
+        entry_flags = entries[:, 4] + 2.0 * entries[:, 5] + 4.0 * entries[:, 6]
+        # each row's entry: the last of those before it (their count up to it, less one)
+        latest = np.cumsum(np.bincount(before, minlength=len(times) + 1))[:len(times)] - 1
+        row_snap, row_flags = entries[:, 2].take(latest), entry_flags.take(latest)
         n = (self.taken_ns - self.start_ns) // self.period_ns if self.implicit else 0
         if not n:
-            return times, state[rows, 2], state[rows, 3], state[rows, 4:]
-        implied = self.start_ns + self.period_ns * np.arange(n, dtype=np.float64)
-        keys, wanted = state[:, 1], 2.0 * implied + 1.0
-        own = np.arange(len(rows)) + np.searchsorted(wanted, keys[rows], "right")
-        place = np.arange(n) + np.searchsorted(keys[rows], wanted, "left")
-        source = np.empty(len(rows) + n, dtype=np.int64)
-        source[own], source[place] = rows, np.searchsorted(keys, wanted, "left") - 1
-        t_ns = np.empty(len(rows) + n)
-        t_ns[own], t_ns[place] = times, implied
-        ordered = state[source]
-        return t_ns, ordered[:, 2], ordered[:, 3], ordered[:, 4:]
+            return times.astype(np.float64), row_snap, row_mt, row_flags
+        start, period = self.start_ns, self.period_ns
+        row_grid = np.clip((times - start) // period + 1, 0, n)
+        keys = entries[:, 1].astype(np.int64)  # 2 t for a mark, 2 t + 1 for a row's entry
+        entry_grid = np.clip((keys // 2 - start) // period + keys % 2, 0, n)
+        # the records, entries and rows, in the order they were written (and so of their grid)
+        at_entry = before + np.arange(len(entries))
+        at_row = np.arange(len(times)) + latest + 1
+        records = len(entries) + len(times)
+        grid, snap, motor_time, flags = np.empty(records, dtype=np.int64), *np.empty((3, records))
+        grid[at_entry], snap[at_entry], motor_time[at_entry], flags[at_entry] = (
+            entry_grid, entries[:, 2], entries[:, 3], entry_flags)
+        grid[at_row], snap[at_row], motor_time[at_row], flags[at_row] = row_grid, row_snap, row_mt, row_flags
+        source = np.cumsum(np.bincount(grid, minlength=n + 1))[:n] - 1  # each implied sample's record
+        # in order: the rows after the implied samples before them, the implied ones in between
+        order = np.empty(len(times) + n, dtype=np.int64)
+        order[np.arange(len(times)) + row_grid] = np.arange(len(times))
+        rows_before = np.cumsum(np.bincount(row_grid, minlength=n + 1))[:n]
+        order[np.arange(n) + rows_before] = len(times) + np.arange(n)
+        implied = start + period * np.arange(n, dtype=np.int64)
+        return tuple(np.concatenate(pair).take(order) for pair in (
+            (times, implied), (row_snap, snap.take(source)), (row_mt, motor_time.take(source)),
+            (row_flags, flags.take(source))))
 
     def _columns(self) -> list:
         """The pending samples as the trace's columns, numpy arrays (the powers and the watched
         variables with the types they were given: whole numbers stay integers)."""
         t_ns, which, motor_time, flags = self._rows()
+        flags = flags.astype(np.int8)
         t = t_ns / 1e9
         # a snapshot's rows follow each other (the drivetrain never returns to one)
         which = which.astype(np.int64)  # each row's snapshot
         snaps = self.snaps
         self.drive.settle_plant()  # the snapshots' poses, worked out with the plant's pending pieces
-        points = np.array([snap.point for snap in snaps], dtype=np.float64).T  # a field a line
+        points = as_table([snap.point for snap in snaps], _FIELDS).T  # a field a line
         laws = self.drive.laws(snaps, points.T).T  # (w_ss, a, tau) a line each, ports then wheels
-        s, s_plant = t - points[0, which], t - points[1, which]
+        lengths = np.bincount(which, minlength=len(snaps))  # each snapshot's rows, one after another
+        motor_t0 = points[0].repeat(lengths)
+        s, s_plant = t - motor_t0, t - points[1].repeat(lengths)
         # each row's step starts at the row before in its snapshot (the last block's last for the
         # first, if it goes on in it), or where a motor was brought forward since
         first = np.empty(len(t), dtype=bool)
@@ -254,24 +275,20 @@ class DeferredSamples:
             before_plant[0], before[0] = carry[:2]
             first[0] = False
         before[first], before_plant[first] = 0.0, 0.0
-        since = np.maximum(before, motor_time - points[0, which])
+        since = np.maximum(before, motor_time - motor_t0)
         c, b = self.geometry
         wheels = 3 * PORTS
-        pose = poses(points[2:5], laws[wheels:wheels + 3], laws[wheels + 3:], which, s_plant,
+        pose = poses(points[2:5], laws[wheels:wheels + 3], laws[wheels + 3:], lengths, s_plant,
                      before_plant, c, b, None if carry is None else carry[2:])
         self.carry = (s_plant[-1], s[-1], pose[0][-1], pose[1][-1]) if which[-1] == len(snaps) - 1 else None
-        powers = np.array([snap.powers for snap in snaps]).T[:, which]  # int64 unless one is a float
-        flags = flags.T.astype(np.int8)
+        # int64 unless one is a float
+        powers = np.array([snap.powers for snap in snaps]).T.repeat(lengths, axis=1)
         columns: list = [t, *pose]
         for p in range(PORTS):
-            angle0, speed0, direction, zero, offset = points[_POINT + PORT_FIELDS * p:][:PORT_FIELDS]
-            angle, speed = motor_states(angle0, speed0, *laws[3 * p:3 * p + 3], which, s, since)
-            direction = direction[which]
-            degrees = direction * np.degrees(angle - zero[which])
-            # Motor.encoder: the count, or exact degrees
-            encoder = (np.floor(degrees + offset[which] + 1e-9).astype(np.int64) if self.quantised
-                       else degrees + 0)
-            columns += [powers[p], direction * speed, encoder, flags[p]]
+            state = points[_POINT + PORT_FIELDS * p:][:PORT_FIELDS]  # angle, speed, direction, zero, offset
+            speed, encoder = port_columns(*state[:2], *laws[3 * p:3 * p + 3], *state[2:], lengths, s, since,
+                                          self.quantised)
+            columns += [powers[p], speed, encoder, (flags >> p) & 1]
         if self.watch:
             watched = np.array(self.watched, dtype=float).reshape(-1, len(self.watch))
             columns += list(watched.T)

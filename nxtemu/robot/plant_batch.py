@@ -15,6 +15,8 @@ they agree to round-off.
 
 from __future__ import annotations
 
+from itertools import chain
+
 import numpy as np
 
 from nxtemu.robot.motor import SETTLED_RAD
@@ -26,6 +28,13 @@ _WEIGHTS = np.array([weight for _, weight in _NODE_WEIGHTS])
 # a piece: dt, then w_ss, a, tau and the ground gain of the left wheel, then the right's, then
 # the two slips (for DiffDrive.advance, which works the gains out itself)
 FIELDS = 11
+
+
+def as_table(rows: list, width: int) -> np.ndarray:
+    """Rows of `width` floats (tuples) as a float64 array, a line each: np.fromiter on the values
+    one after another, at about half the cost of np.array's discovery of each value's type."""
+    values = np.fromiter(chain.from_iterable(rows), dtype=np.float64, count=len(rows) * width)
+    return values.reshape(-1, width)
 
 
 def advance_pieces(pose: Pose, pieces: np.ndarray, wheel_radius: float, axle_length: float) -> np.ndarray:

@@ -15,10 +15,12 @@ as the plant would if brought to each sample. The values agree with stepwise eva
 round-off.
 
 The arguments come in two kinds: a snapshot's values (its state and its laws), an array with a
-value a snapshot, and a row's, an array with a value a row: `which` (the row's snapshot), `s`
-(the time since the snapshot [s]: a row with s == 0 is the snapshot's state itself, as a sample
-taken there reads it) and `since` (where the step to the row starts: the row before in the same
-snapshot, or later if the motors were brought forward between).
+value a snapshot, and a row's, an array with a value a row: `s` (the time since its snapshot
+[s]: a row with s == 0 is the snapshot's state itself, as a sample taken there reads it) and
+`since` (where the step to the row starts: the row before in the same snapshot, or later if the
+motors were brought forward between). A snapshot's rows follow each other, in the snapshots'
+order: `lengths` holds how many each has, and a snapshot's value is repeated over its rows
+(numpy's repeat, several times cheaper than a gather by each row's snapshot).
 """
 
 from __future__ import annotations
@@ -70,35 +72,51 @@ def _angle(w_ss, a, tau, s, decay=None):
     return (w_ss + a) * s - a * tau * _lag(x, np.exp(-x) if decay is None else decay)
 
 
-def motor_states(angle0, speed0, w_ss, a, tau, which, s, since) -> tuple[np.ndarray, np.ndarray]:
-    """A first-order motor's angle and speed at each row: from its snapshot's angle0 and speed0
-    toward w_ss with time constant tau, a = speed0 - w_ss (0 once settled: Segment.approach).
+def counts(angle, direction, zero, offset, quantised: bool):
+    """Motor.encoder at these angles: the count, or exact degrees (+ 0, as the motor's)."""
+    degrees = direction * np.degrees(angle - zero)
+    return np.floor(degrees + offset + 1e-9).astype(np.int64) if quantised else degrees + 0
+
+
+def port_columns(angle0, speed0, w_ss, a, tau, direction, zero, offset, lengths, s, since,
+                 quantised: bool) -> tuple[np.ndarray, np.ndarray]:
+    """A first-order motor's speed and encoder count in the program's direction at each row:
+    from its snapshot's angle0 and speed0 toward w_ss with time constant tau, a = speed0 - w_ss
+    (0 once settled: Segment.approach), seen through the port's direction, encoder zero and
+    offset (Motor.encoder; exact degrees unless `quantised`).
 
     A motor brought to each sample and event drops its transient once it starts a step from
     `since` past the transient's settling time (Motor.advance), and from then on turns at
-    w_ss exactly: from the angle it has there, worked out once a snapshot. A motor at rest
-    with nothing to drive it stays as it is."""
-    angle, speed = angle0[which], speed0[which]
-    still = (a == 0.0) & (speed0 == 0.0) & (w_ss == 0.0)  # Motor.advance: unmoved
-    rows = np.flatnonzero((s > 0.0) & ~still[which])
-    if not len(rows):
-        return angle, speed
+    w_ss exactly: from the angle it has there, worked out once a snapshot, so that a motor
+    that has stopped holds one count. A motor at rest with nothing to drive it stays as it is.
+    Rows that hold their snapshot's point or its stop take it from a table of a value a
+    snapshot; the others are worked out."""
     tau = _safe(a, tau)
     settle = settle_times(a, tau)
-    snap = which[rows]
-    late = since[rows] >= settle[snap]
-    if late.any():
-        settled = angle0 + _angle(w_ss, a, tau, settle)
-        at, there = rows[late], snap[late]
-        angle[at] = settled[there] + w_ss[there] * (s[at] - settle[there])
-        speed[at] = w_ss[there] + 0.0 * s[at]
-        rows, snap = rows[~late], snap[~late]
-    if len(rows):
-        w, a, tau, t = w_ss[snap], a[snap], tau[snap], s[rows]
-        decay = np.exp(-t / tau)  # -t / tau is -(t / tau), bit for bit
-        angle[rows] = angle0[snap] + _angle(w, a, tau, t, decay)
-        speed[rows] = w + a * decay
-    return angle, speed
+    settled = angle0 + _angle(w_ss, a, tau, settle) + 0.0  # where the transient is gone
+    still = (a == 0.0) & (speed0 == 0.0) & (w_ss == 0.0)  # Motor.advance: unmoved
+    moving = (s > 0.0) & ~still.repeat(lengths)
+    late = since >= settle.repeat(lengths)
+    held = moving & late & (w_ss == 0.0).repeat(lengths)  # stopped: at `settled` from then on
+    index = np.arange(len(lengths)).repeat(lengths) + len(angle0) * held  # its point, or its stop
+    twice = np.concatenate((direction, direction))
+    speed = (twice * np.concatenate((speed0, w_ss + 0.0))).take(index)
+    encoder = counts(np.concatenate((angle0, settled)), twice, np.concatenate((zero, zero)),
+                     np.concatenate((offset, offset)), quantised).take(index)
+    rows = np.flatnonzero(moving & ~held)
+    if not len(rows):
+        return speed, encoder
+    snap, t = index.take(rows), s.take(rows)  # (not held: its snapshot's index)
+    w, a, tau = w_ss.take(snap), a.take(snap), tau.take(snap)
+    decay = np.exp(-t / tau)  # -t / tau is -(t / tau), bit for bit
+    steady = late.take(rows)
+    angle = np.where(steady, settled.take(snap) + w * (t - settle.take(snap)),
+                     angle0.take(snap) + _angle(w, a, tau, t, decay))
+    turning = np.where(steady, w + 0.0 * t, w + a * decay)
+    direction = direction.take(snap)
+    speed[rows] = direction * turning
+    encoder[rows] = counts(angle, direction, zero.take(snap), offset.take(snap), quantised)
+    return speed, encoder
 
 
 def _sinc(u):
@@ -114,7 +132,7 @@ def _arcs(x, y, theta, wl, wr, h, c: float, b: float) -> tuple[np.ndarray, ...]:
     return x + chord * np.cos(middle), y + chord * np.sin(middle), theta + turn
 
 
-def poses(pose0, left, right, which, s, since, c: float, b: float,
+def poses(pose0, left, right, lengths, s, since, c: float, b: float,
           carry: tuple[float, float] | None = None) -> tuple[np.ndarray, ...]:
     """The pose at each row, x, y and theta, from its snapshot's pose0 = (x0, y0, theta0) while
     the wheels' ground speeds follow left = (w_ss, a, tau) and right (first-order, as
@@ -129,42 +147,42 @@ def poses(pose0, left, right, which, s, since, c: float, b: float,
     once a snapshot)."""
     (x0, y0, theta0), (wl, al, tl), (wr, ar, tr) = pose0, left, right
     at_rest = np.where(s > 0.0, 0.0, -0.0)  # a plant brought to a row adds 0.0, as it does here
-    x, y, theta = x0[which] + at_rest, y0[which] + at_rest, theta0[which] + at_rest
+    x, y, theta = (v.repeat(lengths) + at_rest for v in (x0, y0, theta0))
     still = (wl == 0.0) & (wr == 0.0) & (al == 0.0) & (ar == 0.0)
-    rows = np.flatnonzero((s > 0.0) & ~still[which])
-    if not len(rows):
-        return x, y, theta
     tl, tr = _safe(al, tl), _safe(ar, tr)
     wheels = (wl, al, tl, wr, ar, tr)
     settle = np.maximum(settle_times(al, tl), settle_times(ar, tr))
-    snap = which[rows]
-    late = s[rows] >= settle[snap]
+    moving = (s > 0.0) & ~still.repeat(lengths)
+    late = moving & (s >= settle.repeat(lengths))
     if late.any():
-        at, there = rows[late], snap[late]
-        gone = np.unique(there)  # the snapshots whose transients end here: their poses then
+        at = np.flatnonzero(late)
+        there = np.arange(len(lengths)).repeat(lengths).take(at)
+        # the snapshots whose transients end here (rows in time order): their poses then
+        gone = there[np.append(True, there[1:] != there[:-1])]
         star = np.empty((3, len(x0)))
         star[:, gone] = _pose_at(x0[gone], y0[gone], theta0[gone], tuple(w[gone] for w in wheels),
                                  settle[gone], c, b)
         rest = (wl == 0.0) & (wr == 0.0)  # stopped once settled: where it stopped, + 0.0 as an arc of 0
-        stopped = rest[there]
+        stopped = rest.take(there)
         if stopped.any():
             x[at[stopped]], y[at[stopped]], theta[at[stopped]] = star[:, there[stopped]] + 0.0
             at, there = at[~stopped], there[~stopped]
-        x[at], y[at], theta[at] = _arcs(star[0, there], star[1, there], star[2, there], wl[there],
-                                        wr[there], s[at] - settle[there], c, b)
-        rows, snap = rows[~late], snap[~late]
+        if len(at):
+            x[at], y[at], theta[at] = _arcs(*star.take(there, axis=1), wl.take(there), wr.take(there),
+                                            s.take(at) - settle.take(there), c, b)
+    rows = np.flatnonzero(moving & ~late)
     if len(rows):
-        t, t0 = s[rows], since[rows]
-        near = tuple(w[snap] for w in wheels)
-        qx, qy = _quadrature(t0, t, theta0[snap], near, c, b)
+        snap = np.arange(len(lengths)).repeat(lengths).take(rows)
+        t, t0 = s.take(rows), since.take(rows)
+        near = tuple(w.take(snap) for w in wheels)
+        qx, qy = _quadrature(t0, t, theta0.take(snap), near, c, b)
         first = t0 == 0.0
         first[0] = True
-        start_x, start_y = x0[snap], y0[snap]
+        start_x, start_y = x0.take(snap), y0.take(snap)
         if t0[0] > 0.0:  # the first row goes on from the block before
-            start_x, start_y = start_x.copy(), start_y.copy()
             start_x[0], start_y[0] = carry
         x[rows], y[rows] = _chain(start_x, qx, first), _chain(start_y, qy, first)
-        theta[rows] = _heading(theta0[snap], near, t, c / b)
+        theta[rows] = _heading(theta0.take(snap), near, t, c / b)
     return x, y, theta
 
 
@@ -174,24 +192,34 @@ def _pose_at(x0, y0, theta0, wheels, t, c: float, b: float) -> tuple[np.ndarray,
     return x0 + qx, y0 + qy, _heading(theta0, wheels, t, c / b)
 
 
-_SHORT_RUN = 32  # rows of a run added up in the table; a longer run is added up on its own
+# Runs of rows are added up in tables, one for the runs of each class of length (a table's
+# width at most 8 times its runs' lengths, so a table holds at most 8 values a row); a longer
+# run on its own.
+_RUN_CLASSES = (8, 64, 512)
 
 
 def _chain(start, steps, first):
     """start + steps[0] + steps[1] + ... added in turn over each run of rows from a `first`
-    (which holds the run's start), the sum after each step. Short runs are laid side by side,
-    one a line, so that one cumsum adds each in its order."""
+    (which holds the run's start), the sum after each step. Runs of a class of length are laid
+    side by side, one a line, so that one cumsum adds each in its order."""
     heads = np.flatnonzero(first)
     lengths = np.diff(np.append(heads, len(steps)))
-    run = np.repeat(np.arange(len(heads)), lengths)  # each row's run
-    place = np.arange(len(steps)) - heads[run] + 1  # its column, after the start
-    short = (lengths <= _SHORT_RUN)[run]
-    table = np.zeros((len(heads), min(lengths.max(), _SHORT_RUN) + 1))
-    table[:, 0] = start[heads]
-    table[run[short], place[short]] = steps[short]
     sums = np.empty(len(steps))
-    sums[short] = np.cumsum(table, axis=1)[run[short], place[short]]
-    for head, length in zip(heads[lengths > _SHORT_RUN].tolist(), lengths[lengths > _SHORT_RUN].tolist()):
+    low = 0
+    for width in _RUN_CLASSES:
+        chosen = np.flatnonzero((lengths > low) & (lengths <= width))
+        low = width
+        if not len(chosen):
+            continue
+        size = lengths[chosen]
+        run = np.repeat(np.arange(len(chosen)), size)  # each row's line in the table
+        rows = np.repeat(heads[chosen] - np.cumsum(size) + size, size) + np.arange(len(run))
+        place = rows - heads[chosen][run] + 1  # its column, after the start
+        table = np.zeros((len(chosen), size.max() + 1))
+        table[:, 0] = start[heads[chosen]]
+        table[run, place] = steps[rows]
+        sums[rows] = np.cumsum(table, axis=1)[run, place]
+    for head, length in zip(heads[lengths > low].tolist(), lengths[lengths > low].tolist()):
         sums[head:head + length] = np.cumsum(np.append(start[head], steps[head:head + length]))[1:]
     return sums
 
