@@ -260,9 +260,11 @@ def _quadrature(t0, t1, theta0, wheels, c: float, b: float) -> tuple[np.ndarray,
         # at the nodes each wheel's angle and speed come from one exp: the angle as
         # w t + a tau (1 - exp(-t/tau)), which only the heading needs (a count would need _lag)
         angles, speeds = [], []
+        same = (tl[rows] == tr[rows]).all()  # one exp serves both wheels (the same motors)
+        decay = None
         for w, a, tau in ((wl, al, tl), (wr, ar, tr)):
             w, a, tau = w[rows][:, None], a[rows][:, None], tau[rows][:, None]
-            decay = np.exp(-t / tau)
+            decay = np.exp(-t / tau) if decay is None or not same else decay
             angles.append(w * t + (a * tau) * (1.0 - decay))
             speeds.append(w + a * decay)
         theta = theta0[rows][:, None] + k * (angles[1] - angles[0])
