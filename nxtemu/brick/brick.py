@@ -145,28 +145,30 @@ class Brick:
 
     def _bind_samples(self) -> None:
         """Where the samples go. With snapshots and nothing read at each sample, a motor
-        command's row goes straight to the log and the periodic samples are implied by the
-        period (nxtemu.brick.trace_samples); otherwise each sample is taken by `sample`."""
-        deferred = self._recorder.deferred if self._recorder is not None else None
-        self.motors.sample = self.sample
-        self.motors.log = self._implied = None
+        command's row goes straight to the log, the periodic samples are implied by the
+        period and the recorder's next instant is where the log's block is due to be cut
+        (nxtemu.brick.trace_samples); otherwise each sample is taken by `sample`."""
+        recorder = self._recorder
+        deferred = recorder.deferred if recorder is not None else None
+        self.motors.rows = self._implied = None
         if deferred is not None:
             deferred.implicit = not deferred.watch and self._timeline is None
             if deferred.implicit:
-                self.motors.sample = deferred.row
-                self.motors.log = self._implied = deferred
+                self.motors.rows = self._implied = deferred
+            recorder.next_ns = deferred.due_ns if deferred.implicit else 0
 
     def sync(self, t_ns: int) -> None:
         """Bring the drivetrain to time t (never backwards), taking the trace's samples on the
-        way."""
+        way: each one, or, when they are implied, the blocks of them due by t."""
         recorder = self._recorder
         if recorder is not None and recorder.next_ns <= t_ns:
             implied = self._implied
-            if implied is not None and self.drivetrain.firmware.next_event > t_ns / 1e9:
-                # nothing changes before t_ns: the samples due are the present piece's
-                recorder.next_ns = implied.periodic(recorder.next_ns, t_ns)
-            else:
-                self._take_samples(recorder, t_ns)
+            if implied is not None:  # the firmware's changes up to t logged first
+                self._advance(t_ns)
+                implied.cut_due(t_ns)
+                recorder.next_ns = implied.due_ns
+                return
+            self._take_samples(recorder, t_ns)
         t = t_ns / 1e9  # _advance, written out (this runs at every event), and advance_to with
         d = self.drivetrain  # it when the firmware has no instant before t: the same clock
         if t > d.time:
@@ -178,13 +180,9 @@ class Brick:
     def _take_samples(self, recorder: TraceRecorder, t_ns: int) -> None:
         """The samples due up to t_ns, the drivetrain brought to each (through the firmware's
         instants before it)."""
-        implied = self._implied
         while recorder.next_ns <= t_ns:
             self._advance(recorder.next_ns)
-            if implied is not None:
-                implied.periodic(recorder.next_ns, recorder.next_ns)
-            else:
-                self.sample(recorder.next_ns)
+            self.sample(recorder.next_ns)
             recorder.next_ns += recorder.period_ns
 
     def _advance(self, t_ns: int) -> None:

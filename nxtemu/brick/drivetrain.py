@@ -24,7 +24,7 @@ import numpy as np
 from nxtemu.brick.fidelity import FULL, Fidelity
 from nxtemu.brick.firmware import Firmware
 from nxtemu.brick.motor_control import POWER_LIMIT, motor_pragmas
-from nxtemu.brick.trace_samples import PORT_FIELDS, SPEEDS, Snapshot
+from nxtemu.brick.trace_samples import PORT_FIELDS, SPEEDS, DeferredSamples, Snapshot
 from nxtemu.robot.collision import WallGuard
 from nxtemu.robot.config import PAPER_ROBOT, PORTS, RobotConfig, WheelConfig
 from nxtemu.robot.motor import SETTLED_RAD, Motor, Segment, SpeedProfile
@@ -91,6 +91,8 @@ class Drivetrain:
         self.motor_time = 0.0  # s, the time the motors have been brought to (<= self.time)
         self._clamp_count = 0
         self._snapshot: Snapshot | None = None  # the trace's, while nothing has changed
+        self.trace_log: DeferredSamples | None = None  # a trace's log: told of every change of a law
+        self.acting = False  # the firmware acts at one of its instants (a sample there sees it)
         self.firmware = firmware if firmware is not None else Firmware(fidelity.pwm)
         self.firmware.attach(self._motors, self)
 
@@ -102,7 +104,7 @@ class Drivetrain:
             if config.regulation is not None:
                 self.firmware.ports[port].regulation = config.regulation
             self._motors[port].direction = -1 if config.reversed else 1
-        self._snapshot = None
+        self._law_changed()
 
     def reflected(self, port: int) -> bool:
         return self._motors[port].direction == -1
@@ -117,7 +119,7 @@ class Drivetrain:
             self._sync_plant()
             motor.direction = direction
             motor.command(-motor.power)
-            self._snapshot = None
+            self._law_changed()
 
     def set_power(self, port: int, power: float) -> bool:
         """motor[port] = power, clamped to the limit, from the current time on (see
@@ -147,7 +149,7 @@ class Drivetrain:
         """The port's count restarts at 0 here (the firmware's nMotorEncoder[] = any value)."""
         self.catch_up()
         self._motors[port].reset_encoder()
-        self._snapshot = None
+        self._law_changed()
 
     def wheel_speed(self, port: int) -> float:
         """The motor shaft's speed [rad/s] (the wheel's, for the paper's direct drive), in the
@@ -184,7 +186,7 @@ class Drivetrain:
         self._sync_plant()
         for motor in self._motors:
             motor.coast = coast
-        self._snapshot = None
+        self._law_changed()
 
     # time -----------------------------------------------------------------------------------------
     def advance_to(self, t: float) -> None:
@@ -200,7 +202,9 @@ class Drivetrain:
         while firmware.next_event <= t:
             self.time = firmware.next_event
             self.catch_up()
+            self.acting = True
             firmware.act()
+            self.acting = False
         self.time = t
 
     def catch_up(self) -> None:
@@ -226,7 +230,9 @@ class Drivetrain:
             self.catch_up()
             self._sync_plant()
             motor.command(physical)
-            self._snapshot = None
+            self._snapshot = None  # _law_changed, written out (this runs at every power change)
+            if self.trace_log is not None:
+                self.trace_log.changed()
 
     # shafts beyond the NXT's ports ------------------------------------------------------------------
     def add_shaft(self, motor: Motor, wheel: str | None = None) -> int:
@@ -251,7 +257,7 @@ class Drivetrain:
             self.catch_up()
             self._sync_plant()
             motor.command(power)
-            self._snapshot = None
+            self._law_changed()
 
     def wheel_shafts(self) -> tuple[Motor, Motor]:
         """The left and right wheels' motors, brought to the present."""
@@ -328,6 +334,13 @@ class Drivetrain:
         noise = self.robot.disturbances
         return (self.walls is None and noise.slip_std == 0.0 and noise.encoder_noise_counts == 0
                 and all(motor.config.model != "dc" for motor in (*self._motors, *self._shafts)))
+
+    def _law_changed(self) -> None:
+        """A law the motors follow changed here: a new snapshot from now on, and the trace's
+        entry for it."""
+        self._snapshot = None
+        if self.trace_log is not None:
+            self.trace_log.changed()
 
     def snapshot(self) -> Snapshot:
         """What a sample now or later (up to the firmware's next instant) is evaluated from,

@@ -13,7 +13,7 @@ from nxtemu.brick.drivetrain import Drivetrain
 from nxtemu.brick.motor_control import POWER_LIMIT, RUN_IDLE, SPEED_REGULATED, pwm
 from nxtemu.brick.tetrix import TetrixControllers
 from nxtemu.brick.trace import TraceRecorder
-from nxtemu.brick.trace_samples import DeferredSamples
+from nxtemu.brick.trace_samples import BLOCK, DeferredSamples
 from nxtemu.errors import NxtRuntimeError
 from nxtemu.lang.intrinsics.tetrix import NXT_MOTORS
 from nxtemu.numeric.values import wrap32
@@ -34,9 +34,9 @@ class MotorPorts:
         self.synced_now = synced_now  # brings the drivetrain to now; returns now in ns
         self.sample = sample  # takes the trace's sample at a time in ns
         self.tracing = False  # the brick's recorder is set (sample does nothing without one)
-        # the trace's log when a command's row goes straight to it (DeferredSamples.row, whose
-        # common case set_power writes out: nothing new since the last entry)
-        self.log: DeferredSamples | None = None
+        # the trace's log when a command's row goes straight to it (DeferredSamples.row, which
+        # set_power writes out)
+        self.rows: DeferredSamples | None = None
         self.powers = [0, 0, 0]  # as written
         self.encoder_targets = [0, 0, 0]
         self.saturated = [False, False, False]  # the last command on each port was clamped
@@ -105,7 +105,8 @@ class MotorPorts:
             # loop's commands take: in range (not clamped), nothing under control, an open-loop
             # move under way (or an idle motor given 0). The same effects in the same order;
             # set_pwm only when the PWM changes (it would do nothing otherwise).
-            self.saturated[port] = False
+            if self.saturated[port]:
+                self._saturated(port, False)
             if d.time > d.motor_time:  # catch_up acts only then
                 d.catch_up()
             state.command = power
@@ -119,15 +120,25 @@ class MotorPorts:
             if motor.direction * value != motor.power:
                 d.set_pwm(port, value)
         else:
-            self.saturated[port] = d.set_power(port, power)
+            clamped = d.set_power(port, power)
+            if clamped != self.saturated[port]:
+                self._saturated(port, clamped)
         if self.tracing:
-            log = self.log
-            if log is not None and d._snapshot is log.snap and self.saturated == log.flags:
-                log.motor_time = d.motor_time  # DeferredSamples.row, written out
-                log.times.append(now)
-                log.motor_times.append(log.motor_time)
+            rows = self.rows
+            if rows is not None:  # DeferredSamples.row, written out
+                rows.times.append(now)
+                rows.motor_times.append(d.motor_time)
+                if len(rows.times) > BLOCK:
+                    rows.cut_after(now)
             else:
                 self.sample(now)
+
+    def _saturated(self, port: int, clamped: bool) -> None:
+        """The port's flag changed: the trace's entry, if it logs one."""
+        self.saturated[port] = clamped
+        log = self.drivetrain.trace_log
+        if log is not None:
+            log.changed()
 
     def encoder(self, port: int) -> int:
         if port >= NXT_MOTORS:

@@ -14,7 +14,6 @@ apart in its 9th digit), and a traced run's own results are exactly the untraced
 
 from __future__ import annotations
 
-import math
 from typing import Callable, Protocol
 
 import numpy as np
@@ -45,11 +44,13 @@ class Snapshot:
 
 
 class Snapshots(Protocol):
-    """What the samples are taken from (the Drivetrain). `_snapshot` is its snapshot while
-    nothing has changed (None once a law has), read at every sample to tell whether it is new."""
+    """What the samples are taken from (the Drivetrain), which calls its `trace_log`'s `changed`
+    after each change of a law."""
 
+    time: float
     motor_time: float
-    _snapshot: Snapshot | None
+    acting: bool
+    trace_log: DeferredSamples | None
 
     def snapshot(self) -> Snapshot: ...
 
@@ -84,13 +85,18 @@ class DeferredSamples:
     A sample of its own (a motor command's, the end's, or each one when something is read at
     every sample) is a row: its time and the motor time (where a motor brought forward would
     have dropped a settled transient), two lists, with the watched values. The periodic
-    samples are implied by the period. What rows and implied samples share, the snapshot and
-    the saturation flags (and the motor time of implied samples), is an entry written only
-    where it changes: before a row, or as a mark before the implied samples from its time on.
-    A row costs two appends of values that exist already (MotorPorts.set_power makes them).
+    samples are implied by the period: nothing is logged for them. What rows and implied
+    samples share, the snapshot and the saturation flags, is an entry, written where they
+    change: the drivetrain calls `changed` after a law changes (a power, a direction, coasting,
+    an encoder reset, at a command or at the firmware's own instants) and the motor ports after
+    a flag does, so a row is two appends of values that exist already (MotorPorts.set_power
+    makes them) and the run does nothing at the periodic samples' instants. An implied sample
+    takes its snapshot, flags and motor time from the latest row or entry before it.
 
-    A block goes on where the one before ended (the pose, the last sample's time in its
-    snapshot), so where the blocks split the run changes nothing in the values."""
+    A block ends when its implied samples reach BLOCK (Brick.sync cuts it there), when its
+    rows or entries do, and at the end of the run. It goes on where the one before ended (the
+    pose, the last sample's time in its snapshot), so where the blocks split the run changes
+    nothing in the values."""
 
     def __init__(self, drive: Snapshots, period_ns: int, wheel_radius: float, axle_length: float,
                  quantised: bool, watch: list[Callable[[], float]], saturated: list[bool],
@@ -112,75 +118,71 @@ class DeferredSamples:
         self.watched: list[float] = []  # len(watch) a row
         self.entries: list[tuple] = []
         self.snaps: list[Snapshot] = []  # the block's snapshots; an entry holds its index
-        self.snap = _NO_SNAPSHOT  # the latest entry's snapshot and flags, and the latest motor time
-        self.flags = list(saturated)
-        self.motor_time = -1.0
+        self.snap = _NO_SNAPSHOT  # the latest entry's snapshot
         self.start_ns = self.taken_ns = 0  # the block's implied samples: start_ns, ... before taken_ns
         self.due_ns = BLOCK * period_ns  # when the implied samples fill a block
         self.carry: tuple[float, float, float, float] | None = None  # where the last block ended
         _keep_heap()
+        drive.trace_log = self
+        self._write(-2, drive.snapshot(), drive.motor_time, tuple(saturated))  # where the run starts
 
-    def periodic(self, next_ns: int, t_ns: int) -> int:
-        """The samples a period apart from next_ns to t_ns (the drivetrain's time, or later
-        when nothing changes before the last), implied. Returns the time of the next one."""
+    def changed(self) -> None:
+        """After a law or a saturation flag changed, at the drivetrain's time: an entry, for the
+        samples after that instant, and for the one at it if the firmware acted there (a
+        sample at a program command's instant was taken before the command; one at the
+        firmware's instant sees what the firmware did, as the drivetrain brought to it)."""
         drive = self.drive
-        if drive._snapshot is not self.snap or drive.motor_time != self.motor_time:
-            self._mark(next_ns)
-        self.taken_ns = next_ns + ((t_ns - next_ns) // self.period_ns + 1) * self.period_ns
-        if self.taken_ns >= self.due_ns or len(self.times) >= BLOCK:
-            self.flush()
-        return self.taken_ns
+        t_ns = round(drive.time * 1e9)
+        key = 2 * t_ns + (not drive.acting)
+        self._write(key, drive.snapshot(), drive.motor_time, tuple(self.saturated))
+        if len(self.entries) > BLOCK:
+            self.cut_after(t_ns)
 
-    def row(self, t_ns: int) -> None:
-        """A motor command's sample, a row at t_ns, the drivetrain's time, among implied ones
-        (the rows between two of them are as many as the program's commands in a period, so
-        the implied samples' `periodic` sees to the block's size)."""
-        drive = self.drive
-        if drive._snapshot is not self.snap or self.saturated != self.flags:
-            self._entry(t_ns)
-        self.times.append(t_ns)
-        self.motor_time = drive.motor_time
-        self.motor_times.append(self.motor_time)
-
-    def sample(self, t_ns: int) -> None:
-        """A sample at t_ns, a row of its own, with the watched values read now: every sample
-        when they are not implied."""
-        self.row(t_ns)
-        if self.watch:
-            self.watched.extend([float(get()) for get in self.watch])
-        if len(self.times) >= BLOCK:
-            self.flush()
-
-    def _entry(self, t_ns: int) -> None:
-        """Before the row at t_ns: an entry if its snapshot (made now if a law changed since the
-        last) or its flags are new."""
-        snap = self.drive.snapshot()
-        if snap is not self.snap or self.saturated != self.flags:
-            self._write(2 * t_ns + 1, snap, math.nan)
-
-    def _mark(self, t_ns: int) -> None:
-        """Before the implied samples from t_ns on: an entry if their snapshot or motor time is
-        new (a mark)."""
-        drive = self.drive
-        snap = drive.snapshot()
-        if snap is not self.snap or drive.motor_time != self.motor_time:
-            self.motor_time = drive.motor_time
-            self._write(2 * t_ns, snap, self.motor_time)
-
-    def _write(self, key: int, snap: Snapshot, motor_time: float) -> None:
-        """An entry, with its key in time order: a mark at t comes before the implied sample at
-        t, which comes before a row at t (it was taken first), and so before the row's entry."""
+    def _write(self, key: int, snap: Snapshot, motor_time: float, flags: tuple) -> None:
+        """An entry, with its key in time order: 2 t + 1 for a change at t ns after the samples
+        at t, 2 t before them, -2 before all."""
         if snap is not self.snap:
             self.snap = snap
             self.snaps.append(snap)
-        self.flags = list(self.saturated)
-        self.entries.append((len(self.times), key, len(self.snaps) - 1, motor_time, *self.flags))
+        self.entries.append((len(self.times), key, len(self.snaps) - 1, motor_time, *flags))
+
+    def row(self, t_ns: int) -> None:
+        """A sample's row at t_ns, the drivetrain's time (MotorPorts.set_power writes it out)."""
+        self.times.append(t_ns)
+        self.motor_times.append(self.drive.motor_time)
+
+    def sample(self, t_ns: int) -> None:
+        """A sample at t_ns, a row of its own, with the watched values read now: every sample
+        when they are not implied, else the end's, after the implied samples up to t_ns."""
+        if self.implicit:
+            self.taken_ns = max(self.taken_ns, self._after(t_ns))
+        self.row(t_ns)
+        if self.watch:
+            self.watched.extend([float(get()) for get in self.watch])
+        if len(self.times) > BLOCK:
+            self.cut_after(t_ns)
+
+    def _after(self, t_ns: int) -> int:
+        """The first implied sample's time after t_ns (the rows and entries up to t_ns come
+        before it), at least the block's start."""
+        start, period = self.start_ns, self.period_ns
+        return max(start, start + ((t_ns - start) // period + 1) * period)
+
+    def cut_after(self, t_ns: int) -> None:
+        """The block evaluated up to t_ns, its rows and entries, and the implied samples to then."""
+        self.cut(self._after(t_ns))
+
+    def cut_due(self, t_ns: int) -> None:
+        """The blocks whose implied samples are all before t_ns (the drivetrain's time) evaluated
+        (Brick.sync, once the drivetrain has been brought to t_ns)."""
+        while self.due_ns <= t_ns:
+            self.cut(self.due_ns)
 
     def finish(self) -> None:
         """At the end of the run: the drivetrain brought to its time, as the run's results read
         it, and every sample evaluated, the last one (the end's) on the run's final pose."""
         self.drive.bring_to_present()
-        columns = self._flush()
+        columns = self._flush(max(self.taken_ns, self.start_ns))
         if columns is not None:
             here = self.drive.pose_here(columns[0][-1])
             if here is not None:  # the plant was brought to the last sample (the same to round-off)
@@ -188,23 +190,31 @@ class DeferredSamples:
                     column[-1] = value
             self.emit(columns)
 
-    def flush(self) -> None:
-        """Evaluate the pending samples into the trace."""
-        columns = self._flush()
+    def cut(self, end_ns: int) -> None:
+        """Evaluate the pending samples before end_ns, a time of the grid, into the trace."""
+        columns = self._flush(end_ns)
         if columns is not None:
             self.emit(columns)
 
-    def _flush(self) -> list | None:
-        """The pending samples' columns (None: there are none), and a new block after them."""
-        pending = len(self.times) + (self.taken_ns - self.start_ns) // self.period_ns * self.implicit
-        columns = self._columns() if pending else None
-        self.times, self.motor_times, self.watched, self.entries = [], [], [], []
-        self.start_ns = self.taken_ns
+    def _flush(self, end_ns: int) -> list | None:
+        """The columns of the pending samples before end_ns, implied samples and rows (None:
+        there are none), and a new block from end_ns. Entries from end_ns on (the firmware's,
+        up to the drivetrain's time, when samples are implied) go to the new block, after the
+        latest before it."""
+        self.taken_ns = end_ns
+        entries, later = self.entries, []
+        while self.implicit and len(entries) > 1 and entries[-1][1] >= 2 * end_ns:
+            later.append(entries.pop())
+        kept = entries[-1]  # the block's latest entry: where the next goes on from
+        pending = len(self.times) + (end_ns - self.start_ns) // self.period_ns * self.implicit
+        columns = self._columns(kept[2]) if pending else None
+        snaps = self.snaps
+        self.times, self.motor_times, self.watched, self.entries, self.snaps = [], [], [], [], []
+        self.start_ns = end_ns
         self.due_ns = self.start_ns + BLOCK * self.period_ns
-        # the next block goes on from the latest snapshot, flags and motor time, before all
-        self.snaps = [] if self.snap is _NO_SNAPSHOT else [self.snap]
-        if self.snaps:
-            self.entries.append((0, -2, 0, self.motor_time, *self.flags))
+        self.snap = _NO_SNAPSHOT
+        for key, entry in ((-2, kept), *((entry[1], entry) for entry in reversed(later))):
+            self._write(key, snaps[entry[2]], entry[3], entry[4:])
         return columns
 
     def _rows(self) -> tuple[np.ndarray, ...]:
@@ -213,8 +223,8 @@ class DeferredSamples:
         before it, an implied sample all three from the latest record, row or entry, before it.
 
         The implied samples are a grid, so where each record falls among them is arithmetic:
-        its grid index, the first implied sample after it (a row or its entry at t comes after
-        the implied sample at t, which comes after a mark at t)."""
+        its grid index, the first implied sample after it (a row or an entry at t comes after
+        the implied sample at t: that one was taken first)."""
         entries = as_table(self.entries, _ENTRY)
         times = np.fromiter(self.times, dtype=np.int64, count=len(self.times))
         row_mt = np.fromiter(self.motor_times, dtype=np.float64, count=len(self.times))
@@ -228,7 +238,7 @@ class DeferredSamples:
             return times.astype(np.float64), row_snap, row_mt, row_flags
         start, period = self.start_ns, self.period_ns
         row_grid = np.clip((times - start) // period + 1, 0, n)
-        keys = entries[:, 1].astype(np.int64)  # 2 t for a mark, 2 t + 1 for a row's entry
+        keys = entries[:, 1].astype(np.int64)  # 2 t (+ 1 after the sample at t), -2 before all
         entry_grid = np.clip((keys // 2 - start) // period + keys % 2, 0, n)
         # the records, entries and rows, in the order they were written (and so of their grid)
         at_entry = before + np.arange(len(entries))
@@ -249,9 +259,10 @@ class DeferredSamples:
             (times, implied), (row_snap, snap.take(source)), (row_mt, motor_time.take(source)),
             (row_flags, flags.take(source))))
 
-    def _columns(self) -> list:
+    def _columns(self, last: int) -> list:
         """The pending samples as the trace's columns, numpy arrays (the powers and the watched
-        variables with the types they were given: whole numbers stay integers)."""
+        variables with the types they were given: whole numbers stay integers); `last` is the
+        snapshot the next block goes on in."""
         t_ns, which, motor_time, flags = self._rows()
         flags = flags.astype(np.int8)
         t = t_ns / 1e9
@@ -280,7 +291,7 @@ class DeferredSamples:
         wheels = 3 * PORTS
         pose = poses(points[2:5], laws[wheels:wheels + 3], laws[wheels + 3:], lengths, s_plant,
                      before_plant, c, b, None if carry is None else carry[2:])
-        self.carry = (s_plant[-1], s[-1], pose[0][-1], pose[1][-1]) if which[-1] == len(snaps) - 1 else None
+        self.carry = (s_plant[-1], s[-1], pose[0][-1], pose[1][-1]) if which[-1] == last else None
         # int64 unless one is a float
         powers = np.array([snap.powers for snap in snaps]).T.repeat(lengths, axis=1)
         columns: list = [t, *pose]
