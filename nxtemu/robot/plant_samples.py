@@ -91,10 +91,13 @@ def port_columns(angle0, speed0, w_ss, a, tau, direction, zero, offset, lengths,
     that has stopped holds one count. A motor at rest with nothing to drive it stays as it is.
     Rows that hold their snapshot's point or its stop take it from a table of a value a
     snapshot; the others are worked out."""
+    still = (a == 0.0) & (speed0 == 0.0) & (w_ss == 0.0)  # Motor.advance: unmoved
+    if still.all():  # a port with nothing on it
+        return ((direction * speed0).repeat(lengths),
+                counts(angle0, direction, zero, offset, quantised).repeat(lengths))
     tau = _safe(a, tau)
     settle = settle_times(a, tau)
     settled = angle0 + _angle(w_ss, a, tau, settle) + 0.0  # where the transient is gone
-    still = (a == 0.0) & (speed0 == 0.0) & (w_ss == 0.0)  # Motor.advance: unmoved
     moving = (s > 0.0) & ~still.repeat(lengths)
     late = since >= settle.repeat(lengths)
     held = moving & late & (w_ss == 0.0).repeat(lengths)  # stopped: at `settled` from then on
@@ -249,26 +252,31 @@ def _quadrature(t0, t1, theta0, wheels, c: float, b: float) -> tuple[np.ndarray,
     turn_limit = MAX_TURN_PER_PANEL * b / (c * np.where(fastest > 0.0, fastest, 1.0))
     limit = np.where(fastest > 0.0, np.minimum(limit, turn_limit), limit)
     panels = np.maximum(1.0, np.ceil(span / limit)).astype(np.int64)
-    k = c / b
-    for n in np.unique(panels).tolist():
-        rows = panels == n
+    weights = _WEIGHTS * (c / 2.0)
+    fewest, most = int(panels.min()), int(panels.max())
+    for n in range(fewest, most + 1) if most - fewest < 4 else np.unique(panels).tolist():
+        rows = slice(None) if fewest == most else np.flatnonzero(panels == n)
+        if not isinstance(rows, slice) and not len(rows):
+            continue
         width = span[rows] / n
         half = 0.5 * width
         # each row's nodes: panel midpoints plus the Gauss-Legendre offsets, n * 4 of them
         t = (t0[rows][:, None, None] + (np.arange(n) + 0.5)[None, :, None] * width[:, None, None]
              + half[:, None, None] * _NODES[None, None, :]).reshape(len(width), -1)
-        # at the nodes each wheel's angle and speed come from one exp: the angle as
+        # at the nodes each wheel's angle and speed come from one exp (the left wheel's serves
+        # the right's where their time constants are the same): the angle as
         # w t + a tau (1 - exp(-t/tau)), which only the heading needs (a count would need _lag)
-        angles, speeds = [], []
-        same = (tl[rows] == tr[rows]).all()  # one exp serves both wheels (the same motors)
-        decay = None
-        for w, a, tau in ((wl, al, tl), (wr, ar, tr)):
-            w, a, tau = w[rows][:, None], a[rows][:, None], tau[rows][:, None]
-            decay = np.exp(-t / tau) if decay is None or not same else decay
-            angles.append(w * t + (a * tau) * (1.0 - decay))
-            speeds.append(w + a * decay)
-        theta = theta0[rows][:, None] + k * (angles[1] - angles[0])
-        wv = (np.tile(_WEIGHTS, n) * (c / 2.0))[None, :] * (speeds[0] + speeds[1])
-        qx[some[rows]] = half * (wv * np.cos(theta)).sum(axis=1)
-        qy[some[rows]] = half * (wv * np.sin(theta)).sum(axis=1)
+        (w_l, a_l, tau_l), (w_r, a_r, tau_r) = (tuple(v[rows][:, None] for v in wheel)
+                                                for wheel in ((wl, al, tl), (wr, ar, tr)))
+        decay_l = np.exp(-t / tau_l)
+        decay_r = decay_l.copy()
+        other = np.flatnonzero(tau_l[:, 0] != tau_r[:, 0])
+        if len(other):
+            decay_r[other] = np.exp(-t[other] / tau_r[other])
+        turned = (w_r * t + (a_r * tau_r) * (1.0 - decay_r)) - (w_l * t + (a_l * tau_l) * (1.0 - decay_l))
+        speed = (w_l + a_l * decay_l) + (w_r + a_r * decay_r)
+        theta = theta0[rows][:, None] + (c / b) * turned
+        weighted = np.tile(weights, n)[None, :] * speed
+        qx[some[rows]] = half * (weighted * np.cos(theta)).sum(axis=1)
+        qy[some[rows]] = half * (weighted * np.sin(theta)).sum(axis=1)
     return qx, qy
