@@ -131,11 +131,16 @@ class DeferredSamples:
         samples after that instant, and for the one at it if the firmware acted there (a
         sample at a program command's instant was taken before the command; one at the
         firmware's instant sees what the firmware did, as the drivetrain brought to it)."""
-        drive = self.drive
+        drive, entries = self.drive, self.entries
+        snap = drive.snapshot()
+        if snap is not self.snap:  # _write, written out (this runs at every power change)
+            self.snap = snap
+            self.snaps.append(snap)
         t_ns = round(drive.time * 1e9)
-        key = 2 * t_ns + (not drive.acting)
-        self._write(key, drive.snapshot(), drive.motor_time, tuple(self.saturated))
-        if len(self.entries) > BLOCK:
+        flag_a, flag_b, flag_c = self.saturated
+        entries.append((len(self.times), 2 * t_ns + (not drive.acting), len(self.snaps) - 1,
+                        drive.motor_time, flag_a, flag_b, flag_c))
+        if len(entries) > BLOCK:
             self.cut_after(t_ns)
 
     def _write(self, key: int, snap: Snapshot, motor_time: float, flags: tuple) -> None:
