@@ -1,12 +1,14 @@
 """Benchmark of traces (not a test): what a trace every 10 ms costs the 30 ms control loop of
 bench_control_loop.py, measured in one process, and the memory it takes a row.
 
-    python benchmarks/bench_trace.py [SIMULATED_SECONDS]
+    python benchmarks/bench_trace.py [SIMULATED_SECONDS [PROGRAM.c [DIALECT]]]
 
 Prints the real-time factor with and without the trace and their ratio (aim: at most 1.15), by
 wall and by CPU time (the steadier on a shared machine), the time to write the CSV, and the
 bytes a row of the trace holds: the memory a traced run's result keeps beyond an untraced
-one's (tracemalloc), over the rows (aim: at most 100).
+one's (tracemalloc), over the rows (aim: at most 100). Given a program file (dialect robotc2
+unless named, e.g. programs/track_circle.c, whose powers change at every turn), the same for
+it instead of the control loop.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from __future__ import annotations
 import sys
 import time
 import tracemalloc
+from pathlib import Path
 
 from bench_control_loop import PROGRAM
 
@@ -49,7 +52,13 @@ def _kept_bytes(program, seconds: float, **options) -> tuple[int, object]:
 
 def main() -> None:
     seconds = float(sys.argv[1]) if len(sys.argv) > 1 else 60.0
-    program = load_source(PROGRAM, "control_loop.c", dialect="robotc4")
+    if len(sys.argv) > 2:
+        path = Path(sys.argv[2])
+        name, dialect = path.name, sys.argv[3] if len(sys.argv) > 3 else "robotc2"
+        program = load_source(path.read_text(), str(path), dialect=dialect)
+    else:
+        name = "the 30 ms control loop"
+        program = load_source(PROGRAM, "control_loop.c", dialect="robotc4")
     rounds = 5
     best, result = _best_times(program, seconds, rounds)
     (plain, plain_cpu), (traced, traced_cpu) = best["plain"], best["traced"]
@@ -57,7 +66,7 @@ def main() -> None:
     start = time.perf_counter()
     trace.to_csv()
     csv_s = time.perf_counter() - start
-    print(f"{seconds:g} s of the 30 ms control loop, best of {rounds} taken in turn (wall; CPU)")
+    print(f"{seconds:g} s of {name}, best of {rounds} taken in turn (wall; CPU)")
     print(f"  no trace:          {seconds / plain:8.0f}x real time; {seconds / plain_cpu:.0f}x")
     print(f"  trace every 10 ms: {seconds / traced:8.0f}x real time; {seconds / traced_cpu:.0f}x, "
           f"{len(trace.rows)} rows")
