@@ -86,11 +86,13 @@ class Drivetrain:
         # pieces recorded up to _plant_time and not yet integrated (a row of plant_batch.FIELDS
         # each): the pose is worked out only when something reads it
         self._pending: list[tuple[float, ...]] = []
-        # the trace's snapshots taken meanwhile, each with the number of pieces its pose follows
-        self._waiting: list[tuple[int, Snapshot]] = []
+        # the points of the trace's snapshots taken meanwhile, each with the number of pieces its
+        # pose follows (filled in place)
+        self._waiting: list[tuple[int, list[float]]] = []
         self.motor_time = 0.0  # s, the time the motors have been brought to (<= self.time)
         self._clamp_count = 0
         self._snapshot: Snapshot | None = None  # the trace's, while nothing has changed
+        self._point: list[float] | None = None  # the last snapshot's point, while nothing has moved
         self.trace_log: DeferredSamples | None = None  # a trace's log: told of every change of a law
         self.acting = False  # the firmware acts at one of its instants (a sample there sees it)
         self.firmware = firmware if firmware is not None else Firmware(fidelity.pwm)
@@ -104,6 +106,7 @@ class Drivetrain:
             if config.regulation is not None:
                 self.firmware.ports[port].regulation = config.regulation
             self._motors[port].direction = -1 if config.reversed else 1
+        self._point = None
         self._law_changed()
 
     def reflected(self, port: int) -> bool:
@@ -119,6 +122,7 @@ class Drivetrain:
             self._sync_plant()
             motor.direction = direction
             motor.command(-motor.power)
+            self._point = None
             self._law_changed()
 
     def set_power(self, port: int, power: float) -> bool:
@@ -149,6 +153,7 @@ class Drivetrain:
         """The port's count restarts at 0 here (the firmware's nMotorEncoder[] = any value)."""
         self.catch_up()
         self._motors[port].reset_encoder()
+        self._point = None
         self._law_changed()
 
     def wheel_speed(self, port: int) -> float:
@@ -312,9 +317,8 @@ class Drivetrain:
             poses = advance_pieces(plant.pose, as_table(pending, FIELDS), self.robot.wheel_radius,
                                    self.robot.axle_length).tolist()
             plant.pose = Pose(*poses[-1])
-        for count, snap in self._waiting:  # their poses, where the plant was when they were taken
-            point = snap.point
-            snap.point = (*point[:2], *poses[count - 1], *point[5:])
+        for count, point in self._waiting:  # their poses, where the plant was when they were taken
+            point[2:5] = poses[count - 1]
         self._pending, self._waiting = [], []
 
     def _slip(self) -> tuple[float, float]:
@@ -362,20 +366,24 @@ class Drivetrain:
 
     def _state(self) -> Snapshot:
         """The snapshot now; its pose filled in when the plant is integrated, if pieces are
-        pending (so that tracing does not integrate at every power change)."""
+        pending (so that tracing does not integrate at every power change). A change at the
+        instant of the last snapshot, with nothing brought forward since (the second of two
+        commands in a turn), shares its point, which the plant fills in place."""
         m0, m1, m2 = self._motors
         left, right = self._wheels
-        snap = Snapshot(
-            (self.motor_time, self._plant_time, *self.plant.pose, *self._plant_speeds,
-             m0.angle, m0.speed, m0.direction, m0._zero, m0.encoder_offset,
-             m1.angle, m1.speed, m1.direction, m1._zero, m1.encoder_offset,
-             m2.angle, m2.speed, m2.direction, m2._zero, m2.encoder_offset),
-            (m0.direction * m0.power, m1.direction * m1.power, m2.direction * m2.power),
+        point = self._point
+        if point is None or point[0] != self.motor_time or point[1] != self._plant_time:
+            point = self._point = [
+                self.motor_time, self._plant_time, *self.plant.pose, *self._plant_speeds,
+                m0.angle, m0.speed, m0.direction, m0._zero, m0.encoder_offset,
+                m1.angle, m1.speed, m1.direction, m1._zero, m1.encoder_offset,
+                m2.angle, m2.speed, m2.direction, m2._zero, m2.encoder_offset]
+            if self._pending:
+                self._waiting.append((len(self._pending), point))
+        return Snapshot(
+            point, (m0.direction * m0.power, m1.direction * m1.power, m2.direction * m2.power),
             (m0.power, m0.coast, m1.power, m1.coast, m2.power, m2.coast,
              left.power, left.coast, right.power, right.coast))
-        if self._pending:
-            self._waiting.append((len(self._pending), snap))
-        return snap
 
     def laws(self, snaps: list[Snapshot], points: np.ndarray) -> np.ndarray:
         """Each snapshot's speed laws from its point on (`points`, a row each), a row of
