@@ -10,7 +10,7 @@ import pytest
 
 from nxtemu.brick.drivetrain import Drivetrain
 from nxtemu.brick.trace import Trace, column_names
-from nxtemu.brick.trace_samples import BLOCK
+from nxtemu.brick.trace_samples import BLOCK, DeferredSamples
 from nxtemu.robot.config import PAPER_ROBOT
 from nxtemu.robot.motor import Motor
 from nxtemu.robot.plant import DiffDrive
@@ -97,6 +97,40 @@ def test_where_blocks_split_the_samples_changes_nothing(run_robotc, monkeypatch)
     monkeypatch.setattr("nxtemu.brick.trace_samples.BLOCK", 37)
     split = run_robotc(PROGRAM, time_limit_s=8, trace_period_s=0.001).trace
     assert split == whole and len(whole) == 6108  # 165 blocks of 37
+
+
+# Motor writes every millisecond, motor C's changing its power at each (a law change, an
+# entry), motor B's not at first (a row only: rows fill a block), then at each too (entries fill
+# it first), with saturated writes among them, and a trace period of 0.1 s: a block fills long
+# before its implied samples do.
+BUSY_WRITER = """
+task main()
+{
+    for (int i = 0; i < 3000; i++) {
+        motor[motorB] = i < 1500 ? 40 : 40 + i % 2;
+        motor[motorC] = i % 500 == 0 ? 120 : 50 + i % 2;
+        wait1Msec(1);
+    }
+}
+"""
+
+
+def test_a_block_is_cut_when_its_rows_or_entries_fill_it(run_robotc, monkeypatch):
+    """Rows and entries are bounded a block too (a program writing motors in a tight loop
+    between two periodic samples), and where those cuts fall changes nothing either."""
+    result = run_robotc(BUSY_WRITER, time_limit_s=5, trace_period_s=0.1)
+    whole, end_ms = result.trace, int(result.sim_time_ms)
+    cuts = []
+    monkeypatch.setattr("nxtemu.brick.trace_samples.BLOCK", 37)
+    original = DeferredSamples.cut
+    monkeypatch.setattr(DeferredSamples, "cut", lambda self, end: cuts.append(
+        (end, len(self.times), len(self.entries))) or original(self, end))
+    split = run_robotc(BUSY_WRITER, time_limit_s=5, trace_period_s=0.1).trace
+    # the 6,000 commands, a sample every 0.1 s to the end, and the end's
+    assert split == whole and len(whole) == 6000 + end_ms // 100 + 1 + 1 and end_ms > 3000
+    ends, rows, entries = zip(*cuts)
+    assert len(cuts) >= 6000 // 38 and list(ends) == sorted(ends)
+    assert max(rows) == 38 and max(entries) == 38  # rows filled some blocks, entries others
 
 
 def test_a_row_of_the_trace_takes_under_100_bytes(run_robotc):

@@ -13,7 +13,7 @@ from nxtemu.brick.drivetrain import Drivetrain
 from nxtemu.brick.motor_control import POWER_LIMIT, RUN_IDLE, SPEED_REGULATED, pwm
 from nxtemu.brick.tetrix import TetrixControllers
 from nxtemu.brick.trace import TraceRecorder
-from nxtemu.brick.trace_samples import BLOCK, DeferredSamples
+from nxtemu.brick.trace_samples import DeferredSamples
 from nxtemu.errors import NxtRuntimeError
 from nxtemu.lang.intrinsics.tetrix import NXT_MOTORS
 from nxtemu.numeric.values import wrap32
@@ -128,7 +128,7 @@ class MotorPorts:
             if rows is not None:  # DeferredSamples.row, written out
                 rows.times.append(now)
                 rows.motor_times.append(d.motor_time)
-                if len(rows.times) > BLOCK:
+                if len(rows.times) > rows.block:
                     rows.cut_after(now)
             else:
                 self.sample(now)

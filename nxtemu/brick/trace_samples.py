@@ -21,7 +21,9 @@ import numpy as np
 from nxtemu.robot.plant_batch import as_table
 from nxtemu.robot.plant_samples import port_columns, poses
 
-BLOCK = 8192  # samples held before they are evaluated
+# Implied samples held before they are evaluated, and the most rows and entries a block holds
+# (a log reads it when it is made: a test may set a smaller one)
+BLOCK = 8192
 PORTS = 3
 # A snapshot's point: motor time, plant time, x, y, theta, the wheels' speeds where the plant's
 # piece began; then per port its angle, speed, direction, encoder zero and offset.
@@ -120,7 +122,8 @@ class DeferredSamples:
         self.snaps: list[Snapshot] = []  # the block's snapshots; an entry holds its index
         self.snap = _NO_SNAPSHOT  # the latest entry's snapshot
         self.start_ns = self.taken_ns = 0  # the block's implied samples: start_ns, ... before taken_ns
-        self.due_ns = BLOCK * period_ns  # when the implied samples fill a block
+        self.block = BLOCK
+        self.due_ns = self.block * period_ns  # when the implied samples fill a block
         self.carry: tuple[float, float, float, float] | None = None  # where the last block ended
         _keep_heap()
         drive.trace_log = self
@@ -140,7 +143,7 @@ class DeferredSamples:
         flag_a, flag_b, flag_c = self.saturated
         entries.append((len(self.times), 2 * t_ns + (not drive.acting), len(self.snaps) - 1,
                         drive.motor_time, flag_a, flag_b, flag_c))
-        if len(entries) > BLOCK:
+        if len(entries) > self.block:
             self.cut_after(t_ns)
 
     def _write(self, key: int, snap: Snapshot, motor_time: float, flags: tuple) -> None:
@@ -164,7 +167,7 @@ class DeferredSamples:
         self.row(t_ns)
         if self.watch:
             self.watched.extend([float(get()) for get in self.watch])
-        if len(self.times) > BLOCK:
+        if len(self.times) > self.block:
             self.cut_after(t_ns)
 
     def _after(self, t_ns: int) -> int:
@@ -216,7 +219,7 @@ class DeferredSamples:
         snaps = self.snaps
         self.times, self.motor_times, self.watched, self.entries, self.snaps = [], [], [], [], []
         self.start_ns = end_ns
-        self.due_ns = self.start_ns + BLOCK * self.period_ns
+        self.due_ns = self.start_ns + self.block * self.period_ns
         self.snap = _NO_SNAPSHOT
         for key, entry in ((-2, kept), *((entry[1], entry) for entry in reversed(later))):
             self._write(key, snaps[entry[2]], entry[3], entry[4:])
