@@ -237,13 +237,14 @@ def test_the_pose_sums_add_each_run_of_rows_in_turn():
     heads = np.cumsum(lengths) - lengths
     first = np.zeros(lengths.sum(), dtype=bool)
     first[heads] = True
-    steps, start = rng.standard_normal(len(first)) * 1e-3, rng.standard_normal(len(first))
-    expected = []
-    for head, length in zip(heads, lengths):
-        total = start[head]
-        for step in steps[head:head + length]:
-            total = total + step
-            expected.append(total)
+    steps, start = rng.standard_normal((2, len(first))) * 1e-3, rng.standard_normal((2, len(first)))
+    expected: list[list[float]] = [[], []]
+    for line in range(2):  # x and y, summed alike
+        for head, length in zip(heads, lengths):
+            total = start[line, head]
+            for step in steps[line, head:head + length]:
+                total = total + step
+                expected[line].append(total)
     assert np.array_equal(_chain(start, steps, first), expected)
 
 

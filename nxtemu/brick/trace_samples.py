@@ -286,14 +286,15 @@ class DeferredSamples:
         # each row's step starts at the row before in its snapshot (the last block's last for the
         # first, if it goes on in it), or where a motor was brought forward since
         first = np.empty(len(t), dtype=bool)
-        first[0] = True
         np.not_equal(which[1:], which[:-1], out=first[1:])
-        before, before_plant = np.roll(s, 1), np.roll(s_plant, 1)
+        before, before_plant = np.empty(len(t)), np.empty(len(t))
+        before[1:], before_plant[1:] = s[:-1], s_plant[:-1]
         carry = self.carry if which[0] == 0 else None
+        first[0] = carry is None
         if carry is not None:
             before_plant[0], before[0] = carry[:2]
-            first[0] = False
-        before[first], before_plant[first] = 0.0, 0.0
+        np.copyto(before, 0.0, where=first)
+        np.copyto(before_plant, 0.0, where=first)
         since = np.maximum(before, motor_time - motor_t0)
         c, b = self.geometry
         wheels = 3 * PORTS

@@ -168,8 +168,10 @@ def poses(pose0, left, right, lengths, s, since, c: float, b: float,
         rest = (wl == 0.0) & (wr == 0.0)  # stopped once settled: where it stopped, + 0.0 as an arc of 0
         stopped = rest.take(there)
         if stopped.any():
-            x[at[stopped]], y[at[stopped]], theta[at[stopped]] = star[:, there[stopped]] + 0.0
-            at, there = at[~stopped], there[~stopped]
+            held, moves = np.flatnonzero(stopped), np.flatnonzero(~stopped)
+            rows_held = at.take(held)
+            x[rows_held], y[rows_held], theta[rows_held] = star.take(there.take(held), axis=1) + 0.0
+            at, there = at.take(moves), there.take(moves)
         if len(at):
             x[at], y[at], theta[at] = _arcs(*star.take(there, axis=1), wl.take(there), wr.take(there),
                                             s.take(at) - settle.take(there), c, b)
@@ -181,10 +183,10 @@ def poses(pose0, left, right, lengths, s, since, c: float, b: float,
         qx, qy = _quadrature(t0, t, theta0.take(snap), near, c, b)
         first = t0 == 0.0
         first[0] = True
-        start_x, start_y = x0.take(snap), y0.take(snap)
+        starts = np.stack((x0.take(snap), y0.take(snap)))
         if t0[0] > 0.0:  # the first row goes on from the block before
-            start_x[0], start_y[0] = carry
-        x[rows], y[rows] = _chain(start_x, qx, first), _chain(start_y, qy, first)
+            starts[:, 0] = carry
+        x[rows], y[rows] = _chain(starts, np.stack((qx, qy)), first)
         theta[rows] = _heading(theta0.take(snap), near, t, c / b)
     return x, y, theta
 
@@ -203,11 +205,12 @@ _RUN_CLASSES = (8, 64, 512)
 
 def _chain(start, steps, first):
     """start + steps[0] + steps[1] + ... added in turn over each run of rows from a `first`
-    (which holds the run's start), the sum after each step. Runs of a class of length are laid
-    side by side, one a line, so that one cumsum adds each in its order."""
+    (which holds the run's start), the sum after each step; `start` and `steps` a line each of
+    the quantities summed alike (x and y). Runs of a class of length are laid side by side, one
+    a line, so that one cumsum adds each in its order."""
     heads = np.flatnonzero(first)
-    lengths = np.diff(np.append(heads, len(steps)))
-    sums = np.empty(len(steps))
+    lengths = np.diff(np.append(heads, steps.shape[-1]))
+    sums = np.empty(steps.shape)
     low = 0
     for width in _RUN_CLASSES:
         chosen = np.flatnonzero((lengths > low) & (lengths <= width))
@@ -218,12 +221,13 @@ def _chain(start, steps, first):
         run = np.repeat(np.arange(len(chosen)), size)  # each row's line in the table
         rows = np.repeat(heads[chosen] - np.cumsum(size) + size, size) + np.arange(len(run))
         place = rows - heads[chosen][run] + 1  # its column, after the start
-        table = np.zeros((len(chosen), size.max() + 1))
-        table[:, 0] = start[heads[chosen]]
-        table[run, place] = steps[rows]
-        sums[rows] = np.cumsum(table, axis=1)[run, place]
+        table = np.zeros((len(steps), len(chosen), size.max() + 1))
+        table[:, :, 0] = start[:, heads[chosen]]
+        table[:, run, place] = steps[:, rows]
+        sums[:, rows] = np.cumsum(table, axis=2)[:, run, place]
     for head, length in zip(heads[lengths > low].tolist(), lengths[lengths > low].tolist()):
-        sums[head:head + length] = np.cumsum(np.append(start[head], steps[head:head + length]))[1:]
+        run = np.concatenate((start[:, head:head + 1], steps[:, head:head + length]), axis=1)
+        sums[:, head:head + length] = np.cumsum(run, axis=1)[:, 1:]
     return sums
 
 
