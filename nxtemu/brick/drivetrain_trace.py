@@ -1,0 +1,120 @@
+"""The drivetrain as a trace sees it: snapshots of its state with the laws it follows from there
+(nxtemu.brick.trace_samples evaluates a trace's samples from them), and the log it tells of
+every change of a law. A mixin of nxtemu.brick.drivetrain.Drivetrain, whose state it reads."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from nxtemu.brick.trace_samples import PORT_FIELDS, SPEEDS, DeferredSamples, Snapshot
+from nxtemu.robot.motor import SETTLED_RAD
+from nxtemu.robot.plant_batch import as_table
+from nxtemu.robot.pose import Pose
+
+if TYPE_CHECKING:
+    from nxtemu.robot.collision import WallGuard
+    from nxtemu.robot.config import RobotConfig
+    from nxtemu.robot.motor import Motor
+    from nxtemu.robot.plant import DiffDrive
+
+
+class TraceView:
+    """Drivetrain's trace side (its attributes are the Drivetrain's)."""
+
+    _motors: tuple[Motor, ...]
+    _wheels: tuple[Motor, Motor]
+    _shafts: list[Motor]
+    _snapshot: Snapshot | None
+    _point: list[float] | None
+    _pending: list[tuple[float, ...]]
+    _waiting: list[tuple[int, list[float]]]
+    _plant_time: float
+    _plant_speeds: tuple[float, float]
+    robot: RobotConfig
+    walls: WallGuard | None
+    plant: DiffDrive
+    motor_time: float
+    trace_log: DeferredSamples | None
+
+    @property
+    def closed_form(self) -> bool:
+        """Whether a trace may take its samples from snapshots (nxtemu.brick.trace_samples):
+        first-order motors, no encoder noise or random slip (drawn per piece), no walls (which
+        can stop the robot within a piece). Otherwise it brings the drivetrain to each sample."""
+        noise = self.robot.disturbances
+        return (self.walls is None and noise.slip_std == 0.0 and noise.encoder_noise_counts == 0
+                and all(motor.config.model != "dc" for motor in (*self._motors, *self._shafts)))
+
+    def _law_changed(self) -> None:
+        """A law the motors follow changed here: a new snapshot from now on, and the trace's
+        entry for it."""
+        self._snapshot = None
+        if self.trace_log is not None:
+            self.trace_log.changed()
+
+    def snapshot(self) -> Snapshot:
+        """What a sample now or later (up to the firmware's next instant) is evaluated from,
+        without bringing the motors or the plant to it (so a trace does not change where the
+        run's pieces begin): the motors' and the plant's state where they were last brought,
+        with what their laws follow from (`laws`). It stays the same object until a law
+        changes (a PWM, a direction, coasting; an encoder's zero), since bringing a motor or
+        the plant forward only moves it along its law."""
+        snap = self._snapshot
+        if snap is None:  # none yet, a law changed, or an encoder was reset
+            snap = self._snapshot = self._state()
+        return snap
+
+    def pose_here(self, t: float) -> Pose | None:
+        """The pose at t, if the plant has been brought to t (as it is at the end of a run,
+        its pose read)."""
+        self.settle_plant()
+        return self.plant.pose if self._plant_time == t else None
+
+    def _state(self) -> Snapshot:
+        """The snapshot now; its pose filled in when the plant is integrated, if pieces are
+        pending (so that tracing does not integrate at every power change). A change at the
+        instant of the last snapshot, with nothing brought forward since (the second of two
+        commands in a turn), shares its point, which the plant fills in place."""
+        m0, m1, m2 = self._motors
+        left, right = self._wheels
+        point = self._point
+        if point is None or point[0] != self.motor_time or point[1] != self._plant_time:
+            point = self._point = [
+                self.motor_time, self._plant_time, *self.plant.pose, *self._plant_speeds,
+                m0.angle, m0.speed, m0.direction, m0._zero, m0.encoder_offset,
+                m1.angle, m1.speed, m1.direction, m1._zero, m1.encoder_offset,
+                m2.angle, m2.speed, m2.direction, m2._zero, m2.encoder_offset]
+            if self._pending:
+                self._waiting.append((len(self._pending), point))
+        return Snapshot(
+            point, (m0.direction * m0.power, m1.direction * m1.power, m2.direction * m2.power),
+            (m0.power, m0.coast, m1.power, m1.coast, m2.power, m2.coast,
+             left.power, left.coast, right.power, right.coast))
+
+    def laws(self, snaps: list[Snapshot], points: np.ndarray) -> np.ndarray:
+        """Each snapshot's speed laws from its point on (`points`, a row each), a row of
+        (w_ss, a, tau) of w_ss + a exp(-t / tau) for each port, then for the left and the right
+        wheel: a = 0 once settled (Segment.approach), the wheels' in ground terms from the
+        speeds the plant started its piece with (DiffDrive.advance). Each motor's target at a
+        power is worked out once."""
+        motors = (*self._motors, *self._wheels)
+        inputs = as_table([snap.inputs for snap in snaps], 2 * len(motors))  # power, coast a motor
+        targets = np.empty((len(snaps), 2 * len(motors)))
+        for i, motor in enumerate(motors):
+            if i >= len(self._motors) and motor in self._motors:  # a wheel that is a port: its targets
+                targets[:, 2 * i:2 * i + 2] = targets[:, 2 * self._motors.index(motor):][:, :2]
+                continue
+            # a key a (power, coast): powers are within +-100
+            own = inputs[:, 2 * i:2 * i + 2]
+            _, first, each = np.unique(own[:, 0] + 1000.0 * own[:, 1], return_index=True, return_inverse=True)
+            found = [motor.target(power, bool(coast)) for power, coast in own[first].tolist()]
+            targets[:, 2 * i:2 * i + 2] = np.array(found)[each]
+        w_ss, tau = targets[:, 0::2], targets[:, 1::2]
+        a = np.concatenate((points[:, SPEEDS::PORT_FIELDS], points[:, 5:7]), axis=1) - w_ss
+        gains = np.array((1.0,) * len(self._motors) + self.plant.ground_gains(self._slip()))
+        laws = np.empty((len(snaps), 3 * len(motors)))
+        laws[:, 0::3], laws[:, 1::3], laws[:, 2::3] = gains * w_ss, gains * a, tau
+        laws[:, 1::3][np.abs(a) * tau < SETTLED_RAD] = 0.0
+        return laws
