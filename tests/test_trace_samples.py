@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from nxtemu.brick.drivetrain import Drivetrain
+from nxtemu.brick.fidelity import FULL
 from nxtemu.brick.trace import Trace, column_names
 from nxtemu.brick.trace_samples import BLOCK, DeferredSamples
 from nxtemu.robot.config import PAPER_ROBOT
@@ -78,6 +79,68 @@ def test_a_trace_from_snapshots_is_the_stepwise_trace_to_round_off(run_robotc, m
     for key in ("x", "y", "theta", "speed_B", "speed_C", "encoder_B", "encoder_C"):
         assert (a[key][rest] == a[key][rest][0]).all() and (b[key][rest] == b[key][rest][0]).all(), key
     assert (a["speed_B"][rest] == 0.0).all() and (b["speed_C"][rest] == 0.0).all()
+
+
+def test_a_power_over_100_and_coasting_keep_their_own_laws(run_robotc, monkeypatch):
+    """Without saturation a power over 100 is applied as it is: its speed law is its own, not
+    that of another power with the other coast setting (1100 braking, 100 coasting)."""
+    src = """
+task main() {
+  bFloatDuringInactiveMotorPWM = true;
+  motor[motorB] = 100; motor[motorC] = 100; wait1Msec(300);
+  bFloatDuringInactiveMotorPWM = false;
+  motor[motorB] = 1100; motor[motorC] = 1000; wait1Msec(300);
+  motor[motorB] = 0; wait1Msec(200);
+  bFloatDuringInactiveMotorPWM = true; motor[motorC] = 0; wait1Msec(500);
+}
+"""
+    def run():
+        return run_robotc(src, time_limit_s=3, trace_period_s=0.01, fidelity=FULL.without("saturation"))
+    a, b = run().trace.arrays(), stepwise(monkeypatch, run).trace.arrays()
+    assert a["power_B"].max() == 1100 and len(a["t"]) == len(b["t"]) > 100
+    for key in EXACT:
+        assert np.array_equal(a[key], b[key]), key
+    for key in ("x", "y", "theta", "speed_A", "speed_B", "speed_C"):
+        assert a[key] == pytest.approx(b[key], rel=1e-12, abs=1e-13), key
+
+
+def test_a_row_where_the_motors_were_brought_shows_the_step_that_ended_there(run_robotc, monkeypatch):
+    """A motor command brings the motors to its instant, and its row (and the next port's at
+    the same instant) shows the step that ended there: begun before the transient settled, it
+    still carries it, as a motor brought to each sample does. With a sample a second the
+    stepwise run's steps are the run's own, so the speeds agree to round-off even where a
+    transient settles (within 2e-12 rad/s otherwise: a run's own motor drops it at its own steps)."""
+    src = """
+task main() {
+  motor[motorB] = 50; motor[motorC] = 30; wait1Msec(500);
+  for (int i = 0; i < 60; i++) { motor[motorB] = 0; motor[motorC] = 20; wait1Msec(31); }
+}
+"""
+    def run():
+        return run_robotc(src, time_limit_s=5, trace_period_s=1.0)
+    a, b = run().trace.arrays(), stepwise(monkeypatch, run).trace.arrays()
+    assert len(a["t"]) == len(b["t"]) > 120
+    for key in EXACT:
+        assert np.array_equal(a[key], b[key]), key
+    for key in ("x", "y", "theta", "speed_A", "speed_B", "speed_C"):
+        assert a[key] == pytest.approx(b[key], rel=1e-12, abs=1e-13), key
+    # braked, B's transient is below 2e-12 rad/s at a command's rows, then gone
+    tail = b["speed_B"][b["t"] > 1.0]
+    assert ((tail > 0.0) & (tail < 2e-12)).any() and tail[-1] == 0.0
+
+
+@pytest.mark.parametrize("block", [36, 37])
+def test_a_block_that_fills_at_the_end_leaves_the_end_on_the_final_pose(run_robotc, monkeypatch, block):
+    """Each sample a row (a watched variable), 37 in all: the end's row fills a block or is one
+    past it, and is still the run's final pose, as when the blocks are larger."""
+    src = "float v = 0; task main() { motor[motorB] = 50; motor[motorC] = 20; wait1Msec(330); }"
+    def run():
+        return run_robotc(src, time_limit_s=5, trace_period_s=0.01, watch=("v",))
+    whole = run()
+    monkeypatch.setattr("nxtemu.brick.trace_samples.BLOCK", block)
+    split = run()
+    assert len(whole.trace) == 37 and split.trace == whole.trace
+    assert split.trace.rows[-1][1:4] == tuple(whole.final_pose)
 
 
 def test_implied_samples_are_the_samples_taken_one_by_one(run_robotc):

@@ -91,6 +91,7 @@ class Drivetrain(TraceView):
         # pose follows (filled in place)
         self._waiting: list[tuple[int, list[float]]] = []
         self.motor_time = 0.0  # s, the time the motors have been brought to (<= self.time)
+        self.motor_from = 0.0  # s, where they were brought from then (their last step began)
         self._clamp_count = 0
         self._snapshot: Snapshot | None = None  # the trace's, while nothing has changed
         self._point: list[float] | None = None  # the last snapshot's point, while nothing has moved
@@ -225,6 +226,7 @@ class Drivetrain(TraceView):
             if self._shafts:
                 for motor in self._shafts:
                     motor.advance(dt)
+            self.motor_from = self.motor_time
             self.motor_time = self.time
 
     def set_pwm(self, port: int, value: float) -> None:

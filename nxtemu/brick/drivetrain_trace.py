@@ -35,7 +35,9 @@ class TraceView:
     robot: RobotConfig
     walls: WallGuard | None
     plant: DiffDrive
+    time: float
     motor_time: float
+    motor_from: float
     trace_log: DeferredSamples | None
 
     @property
@@ -53,6 +55,13 @@ class TraceView:
         self._snapshot = None
         if self.trace_log is not None:
             self.trace_log.changed()
+
+    def step_start(self) -> float:
+        """Where the motors' step to the drivetrain's time began: their last step's start if
+        they were brought to it, else their time (the next step starts there). A sample there
+        shows what a motor brought to it would: a transient dropped only if that step began
+        after it had settled (Motor.advance)."""
+        return self.motor_from if self.motor_time == self.time else self.motor_time
 
     def snapshot(self) -> Snapshot:
         """What a sample now or later (up to the firmware's next instant) is evaluated from,
@@ -106,9 +115,10 @@ class TraceView:
             if i >= len(self._motors) and motor in self._motors:  # a wheel that is a port: its targets
                 targets[:, 2 * i:2 * i + 2] = targets[:, 2 * self._motors.index(motor):][:, :2]
                 continue
-            # a key a (power, coast): powers are within +-100
+            # a key a (power, coast), exact whatever the power (without saturation it may be over
+            # 100): complex numbers sort and compare by both parts
             own = inputs[:, 2 * i:2 * i + 2]
-            _, first, each = np.unique(own[:, 0] + 1000.0 * own[:, 1], return_index=True, return_inverse=True)
+            _, first, each = np.unique(own[:, 0] + 1j * own[:, 1], return_index=True, return_inverse=True)
             found = [motor.target(power, bool(coast)) for power, coast in own[first].tolist()]
             targets[:, 2 * i:2 * i + 2] = np.array(found)[each]
         w_ss, tau = targets[:, 0::2], targets[:, 1::2]

@@ -125,9 +125,9 @@ class MotorPorts:
                 self._saturated(port, clamped)
         if self.tracing:
             rows = self.rows
-            if rows is not None:  # DeferredSamples.row, written out
+            if rows is not None:  # DeferredSamples.row, written out (and Drivetrain.step_start)
                 rows.times.append(now)
-                rows.motor_times.append(d.motor_time)
+                rows.motor_times.append(d.motor_from if d.motor_time == d.time else d.motor_time)
                 if len(rows.times) > rows.block:
                     rows.cut_after(now)
             else:

@@ -54,6 +54,8 @@ class Snapshots(Protocol):
     acting: bool
     trace_log: DeferredSamples | None
 
+    def step_start(self) -> float: ...
+
     def snapshot(self) -> Snapshot: ...
 
     def laws(self, snaps: list[Snapshot], points: np.ndarray) -> np.ndarray: ...
@@ -124,7 +126,9 @@ class DeferredSamples:
         self.start_ns = self.taken_ns = 0  # the block's implied samples: start_ns, ... before taken_ns
         self.block = BLOCK
         self.due_ns = self.block * period_ns  # when the implied samples fill a block
-        self.carry: tuple[float, float, float, float] | None = None  # where the last block ended
+        # where the last block ended: its last row's s (plant, motors), x, y, and where the motors'
+        # step to it began
+        self.carry: tuple[float, float, float, float, float] | None = None
         _keep_heap()
         drive.trace_log = self
         self._write(-2, drive.snapshot(), drive.motor_time, tuple(saturated))  # where the run starts
@@ -142,7 +146,7 @@ class DeferredSamples:
         t_ns = round(drive.time * 1e9)
         flag_a, flag_b, flag_c = self.saturated
         entries.append((len(self.times), 2 * t_ns + (not drive.acting), len(self.snaps) - 1,
-                        drive.motor_time, flag_a, flag_b, flag_c))
+                        drive.step_start(), flag_a, flag_b, flag_c))
         if len(entries) > self.block:
             self.cut_after(t_ns)
 
@@ -155,20 +159,21 @@ class DeferredSamples:
         self.entries.append((len(self.times), key, len(self.snaps) - 1, motor_time, *flags))
 
     def row(self, t_ns: int) -> None:
-        """A sample's row at t_ns, the drivetrain's time (MotorPorts.set_power writes it out)."""
+        """A sample's row at t_ns, the drivetrain's time (MotorPorts.set_power writes it out),
+        with where the motors' step to it began."""
         self.times.append(t_ns)
-        self.motor_times.append(self.drive.motor_time)
+        self.motor_times.append(self.drive.step_start())
 
     def sample(self, t_ns: int) -> None:
         """A sample at t_ns, a row of its own, with the watched values read now: every sample
         when they are not implied, else the end's, after the implied samples up to t_ns."""
+        if len(self.times) >= self.block:  # before the row: the end's is left to `finish`
+            self.cut_after(t_ns)
         if self.implicit:
             self.taken_ns = max(self.taken_ns, self._after(t_ns))
         self.row(t_ns)
         if self.watch:
             self.watched.extend([float(get()) for get in self.watch])
-        if len(self.times) > self.block:
-            self.cut_after(t_ns)
 
     def _after(self, t_ns: int) -> int:
         """The first implied sample's time after t_ns (the rows and entries up to t_ns come
@@ -295,12 +300,17 @@ class DeferredSamples:
             before_plant[0], before[0] = carry[:2]
         np.copyto(before, 0.0, where=first)
         np.copyto(before_plant, 0.0, where=first)
+        # a row at the instant of the one before is no step of its own: the motors' step to it
+        # began where that row's did
+        if carry is not None and before[0] == s[0]:
+            before[0] = carry[4]
+        before = before.take(np.maximum.accumulate(np.where(first | (before != s), np.arange(len(s)), 0)))
         since = np.maximum(before, motor_time - motor_t0)
         c, b = self.geometry
         wheels = 3 * PORTS
         pose = poses(points[2:5], laws[wheels:wheels + 3], laws[wheels + 3:], lengths, s_plant,
-                     before_plant, c, b, None if carry is None else carry[2:])
-        self.carry = (s_plant[-1], s[-1], pose[0][-1], pose[1][-1]) if which[-1] == last else None
+                     before_plant, c, b, None if carry is None else carry[2:4])
+        self.carry = (s_plant[-1], s[-1], pose[0][-1], pose[1][-1], before[-1]) if which[-1] == last else None
         # int64 unless one is a float
         powers = np.array([snap.powers for snap in snaps]).T.repeat(lengths, axis=1)
         columns: list = [t, *pose]
