@@ -2,17 +2,22 @@
 bench_control_loop.py, measured in one process, and the memory it takes a row.
 
     python benchmarks/bench_trace.py [SIMULATED_SECONDS [PROGRAM.c [DIALECT]]]
+    valgrind --tool=callgrind --collect-atstart=no --toggle-collect=functools_reduce \
+        python benchmarks/bench_trace.py --one traced|plain [SIMULATED_SECONDS [PROGRAM.c [DIALECT]]]
 
 Prints the real-time factor with and without the trace and their ratio (aim: at most 1.15), by
 wall and by CPU time (the steadier on a shared machine), the time to write the CSV, and the
 bytes a row of the trace holds: the memory a traced run's result keeps beyond an untraced
 one's (tracemalloc), over the rows (aim: at most 100). Given a program file (dialect robotc2
 unless named, e.g. programs/track_circle.c, whose powers change at every turn), the same for
-it instead of the control loop.
+it instead of the control loop. With `--one`, one run after a warm-up, inside functools.reduce
+so that callgrind counts its instructions alone (the machine's load does not move them): the
+traced run's count over the untraced run's is the trace's cost.
 """
 
 from __future__ import annotations
 
+import functools
 import sys
 import time
 import tracemalloc
@@ -51,14 +56,25 @@ def _kept_bytes(program, seconds: float, **options) -> tuple[int, object]:
 
 
 def main() -> None:
-    seconds = float(sys.argv[1]) if len(sys.argv) > 1 else 60.0
-    if len(sys.argv) > 2:
-        path = Path(sys.argv[2])
-        name, dialect = path.name, sys.argv[3] if len(sys.argv) > 3 else "robotc2"
+    args = sys.argv[1:]
+    one = None
+    if args[:1] == ["--one"]:
+        if len(args) < 2 or args[1] not in ("traced", "plain"):
+            sys.exit("bench_trace.py: --one takes traced or plain")
+        one, args = args[1], args[2:]
+    seconds = float(args[0]) if args else 60.0
+    if len(args) > 1:
+        path = Path(args[1])
+        name, dialect = path.name, args[2] if len(args) > 2 else "robotc2"
         program = load_source(path.read_text(), str(path), dialect=dialect)
     else:
         name = "the 30 ms control loop"
         program = load_source(PROGRAM, "control_loop.c", dialect="robotc4")
+    if one is not None:
+        options = {"trace_period_s": 0.01} if one == "traced" else {}
+        run_program(program, time_limit_s=seconds, **options)  # the warm-up: imports, caches
+        functools.reduce(lambda _, __: run_program(program, time_limit_s=seconds, **options), range(1), None)
+        return
     rounds = 5
     best, result = _best_times(program, seconds, rounds)
     (plain, plain_cpu), (traced, traced_cpu) = best["plain"], best["traced"]
