@@ -323,3 +323,45 @@ def test_columns_given_as_arrays_are_stored_as_rows_appended_one_by_one():
     assert [c.typecode for c in at_once._data] == [c.typecode for c in one_by_one._data] == list("dibd")
     at_once.extend([np.array([2.5]), np.array([-2 ** 40]), np.array([1.0]), [1]])
     assert [c.typecode for c in at_once._data] == list("dqdd") and at_once.rows[-1] == (2.5, -2 ** 40, 1.0, 1)
+
+
+# Speed regulation: the firmware changes the powers at its own ticks (every nPidUpdateInterval
+# ms), between the periodic samples and at them, while the program waits.
+PID_PROGRAM = """
+task main() {
+  nPidUpdateInterval = %d;
+  nMotorPIDSpeedCtrl[motorB] = mtrSpeedReg; nMotorPIDSpeedCtrl[motorC] = mtrSpeedReg;
+  motor[motorB] = 50; motor[motorC] = 30; wait1Msec(1500);
+  motor[motorB] = 80; motor[motorA] = 40; wait1Msec(1000);
+  nMotorEncoder[motorB] = 0; motor[motorC] = -60; wait1Msec(25);
+  motor[motorB] = 0; motor[motorC] = 0; wait1Msec(1000);
+}
+"""
+
+
+@pytest.mark.parametrize("interval, period", [(7, 0.005), (7, 0.037), (10, 0.025)])
+def test_a_sample_after_the_firmware_acted_between_samples_sees_what_it_did(
+        run_robotc, monkeypatch, interval, period):
+    """A firmware tick between two samples is seen by the next sample, not by the one before
+    it (its entry's key is 2 t: the first implied sample at or after t)."""
+    def run():
+        return run_robotc(PID_PROGRAM % interval, time_limit_s=4, trace_period_s=period)
+    a, b = run().trace.arrays(), stepwise(monkeypatch, run).trace.arrays()
+    assert len(a["t"]) == len(b["t"]) > 100
+    for key in EXACT:
+        assert np.array_equal(a[key], b[key]), key
+    for key in ("x", "y", "theta", "speed_A", "speed_B", "speed_C"):
+        assert a[key] == pytest.approx(b[key], rel=1e-12, abs=1e-13), key
+
+
+@pytest.mark.parametrize("interval, period", [(7, 0.01), (10, 0.005), (1, 0.005)])
+@pytest.mark.parametrize("block", [1, 2, 3, 37])
+def test_blocks_cut_while_the_firmware_acts_change_nothing(run_robotc, monkeypatch, interval, period, block):
+    """Blocks cut by the firmware's entries, at its own instants (at a sample's too), give the
+    trace evaluated at once bit for bit: a sample at a tick's instant sees every change there,
+    and a block cut with nothing to evaluate does not go on from a step of another snapshot."""
+    def run():
+        return run_robotc(PID_PROGRAM % interval, time_limit_s=4, trace_period_s=period).trace
+    whole = run()
+    monkeypatch.setattr("nxtemu.brick.trace_samples.BLOCK", block)
+    assert run() == whole

@@ -148,7 +148,9 @@ class DeferredSamples:
         entries.append((len(self.times), 2 * t_ns + (not drive.acting), len(self.snaps) - 1,
                         drive.step_start(), flag_a, flag_b, flag_c))
         if len(entries) > self.block:
-            self.cut_after(t_ns)
+            # the firmware's may act again at t_ns: a sample at t_ns, which sees all it does
+            # there, is left to the next block (the entries at t_ns move there with it)
+            self.cut_after(t_ns - 1 if drive.acting else t_ns)
 
     def _write(self, key: int, snap: Snapshot, motor_time: float, flags: tuple) -> None:
         """An entry, with its key in time order: 2 t + 1 for a change at t ns after the samples
@@ -221,6 +223,8 @@ class DeferredSamples:
         kept = entries[-1]  # the block's latest entry: where the next goes on from
         pending = len(self.times) + (end_ns - self.start_ns) // self.period_ns * self.implicit
         columns = self._columns(kept[2]) if pending else None
+        if columns is None and kept[2] != 0:  # the carry is the block's first snapshot's: not the next's
+            self.carry = None
         snaps = self.snaps
         self.times, self.motor_times, self.watched, self.entries, self.snaps = [], [], [], [], []
         self.start_ns = end_ns
@@ -252,7 +256,9 @@ class DeferredSamples:
         start, period = self.start_ns, self.period_ns
         row_grid = np.clip((times - start) // period + 1, 0, n)
         keys = entries[:, 1].astype(np.int64)  # 2 t (+ 1 after the sample at t), -2 before all
-        entry_grid = np.clip((keys // 2 - start) // period + keys % 2, 0, n)
+        # the first implied sample at key 2 t_s >= the entry's: at or after t for the firmware's
+        # (2 t), after t for a command's (2 t + 1), also where t falls between samples
+        entry_grid = np.clip(-((2 * start - keys) // (2 * period)), 0, n)
         # the records, entries and rows, in the order they were written (and so of their grid)
         at_entry = before + np.arange(len(entries))
         at_row = np.arange(len(times)) + latest + 1
