@@ -145,7 +145,10 @@ def test_a_block_that_fills_at_the_end_leaves_the_end_on_the_final_pose(run_robo
 
 def test_implied_samples_are_the_samples_taken_one_by_one(run_robotc):
     """The periodic samples implied by the period are the rows a sample taken at each period
-    (as with a replay's timeline) gives, bit for bit, and the motor commands' rows between."""
+    (as with a replay's timeline) gives, bit for bit, and the motor commands' rows between.
+    (This program reads its encoders only at its commands' instants: a read between them,
+    which the log does not record, may move a speed by 2e-12 rad/s in the step where a
+    transient settles, DeferredSamples.)"""
     implied = run_robotc(PROGRAM, time_limit_s=8, trace_period_s=0.01).trace
     taken = run_robotc(PROGRAM, time_limit_s=8, trace_period_s=0.01, timeline=True).trace
     assert implied == taken

@@ -95,7 +95,12 @@ class DeferredSamples:
     an encoder reset, at a command or at the firmware's own instants) and the motor ports after
     a flag does, so a row is two appends of values that exist already (MotorPorts.set_power
     makes them) and the run does nothing at the periodic samples' instants. An implied sample
-    takes its snapshot, flags and motor time from the latest row or entry before it.
+    takes its snapshot, flags and motor time from the latest row or entry before it. (What is
+    not logged: where the motors were brought forward by an encoder read or a firmware tick
+    that changed nothing. A sample taken there, as with a watched variable, sees it; an implied
+    one starts its step at the record before, so in the one step where a transient falls
+    below SETTLED_RAD it may show the transient's last 2e-12 rad/s where the other shows w_ss,
+    or the reverse: docs/performance.md.)
 
     A block ends when its implied samples reach BLOCK (Brick.sync cuts it there), when its
     rows or entries do, and at the end of the run. It goes on where the one before ended (the
