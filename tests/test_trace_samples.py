@@ -54,6 +54,16 @@ def stepwise(monkeypatch, run):
         return run()
 
 
+def assert_stepwise(a, b, exact=EXACT):
+    """A trace's columns `a` against the stepwise trace's `b` (Trace.arrays): the `exact` ones
+    equal, the pose and the speeds to round-off of a different order of the same sums (the
+    CSV shows 9 digits)."""
+    for key in exact:
+        assert np.array_equal(a[key], b[key]), key
+    for key in ("x", "y", "theta", "speed_A", "speed_B", "speed_C"):
+        assert a[key] == pytest.approx(b[key], rel=1e-12, abs=1e-13), key
+
+
 @pytest.mark.parametrize("read", [{}, {"watch": ("x",)}, {"timeline": True}],
                          ids=["implied", "watched", "timeline"])
 def test_a_trace_from_snapshots_is_the_stepwise_trace_to_round_off(run_robotc, monkeypatch, read):
@@ -65,11 +75,7 @@ def test_a_trace_from_snapshots_is_the_stepwise_trace_to_round_off(run_robotc, m
     assert fast.columns == slow.columns and len(fast) == len(slow) > 700
     assert [c.typecode for c in fast._data] == [c.typecode for c in slow._data]
     a, b = fast.arrays(), slow.arrays()
-    for key in EXACT + (("x (program)",) if "watch" in read else ()):
-        assert np.array_equal(a[key], b[key]), key
-    for key in ("x", "y", "theta", "speed_A", "speed_B", "speed_C"):
-        # round-off of a different order of the same sums (the CSV shows 9 digits)
-        assert a[key] == pytest.approx(b[key], rel=1e-12, abs=1e-13), key
+    assert_stepwise(a, b, EXACT + (("x (program)",) if "watch" in read else ()))
     # once settled, a motor at rest reads exactly 0 both ways
     assert a["speed_B"][-1] == b["speed_B"][-1] == 0.0 and a["speed_C"][-1] == 0.0
     assert fast.rows[-1][:4] == pytest.approx(slow.rows[-1][:4], abs=1e-13)
@@ -98,10 +104,7 @@ task main() {
         return run_robotc(src, time_limit_s=3, trace_period_s=0.01, fidelity=FULL.without("saturation"))
     a, b = run().trace.arrays(), stepwise(monkeypatch, run).trace.arrays()
     assert a["power_B"].max() == 1100 and len(a["t"]) == len(b["t"]) > 100
-    for key in EXACT:
-        assert np.array_equal(a[key], b[key]), key
-    for key in ("x", "y", "theta", "speed_A", "speed_B", "speed_C"):
-        assert a[key] == pytest.approx(b[key], rel=1e-12, abs=1e-13), key
+    assert_stepwise(a, b)
 
 
 def test_a_row_where_the_motors_were_brought_shows_the_step_that_ended_there(run_robotc, monkeypatch):
@@ -120,10 +123,7 @@ task main() {
         return run_robotc(src, time_limit_s=5, trace_period_s=1.0)
     a, b = run().trace.arrays(), stepwise(monkeypatch, run).trace.arrays()
     assert len(a["t"]) == len(b["t"]) > 120
-    for key in EXACT:
-        assert np.array_equal(a[key], b[key]), key
-    for key in ("x", "y", "theta", "speed_A", "speed_B", "speed_C"):
-        assert a[key] == pytest.approx(b[key], rel=1e-12, abs=1e-13), key
+    assert_stepwise(a, b)
     # braked, B's transient is below 2e-12 rad/s at a command's rows, then gone
     tail = b["speed_B"][b["t"] > 1.0]
     assert ((tail > 0.0) & (tail < 2e-12)).any() and tail[-1] == 0.0
@@ -351,10 +351,7 @@ def test_a_sample_after_the_firmware_acted_between_samples_sees_what_it_did(
         return run_robotc(PID_PROGRAM % interval, time_limit_s=4, trace_period_s=period)
     a, b = run().trace.arrays(), stepwise(monkeypatch, run).trace.arrays()
     assert len(a["t"]) == len(b["t"]) > 100
-    for key in EXACT:
-        assert np.array_equal(a[key], b[key]), key
-    for key in ("x", "y", "theta", "speed_A", "speed_B", "speed_C"):
-        assert a[key] == pytest.approx(b[key], rel=1e-12, abs=1e-13), key
+    assert_stepwise(a, b)
 
 
 @pytest.mark.parametrize("interval, period", [(7, 0.01), (10, 0.005), (1, 0.005)])
