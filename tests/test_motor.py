@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from nxtemu.brick.drivetrain import Drivetrain
-from nxtemu.robot.config import PAPER_ROBOT, DisturbanceConfig, MotorConfig, RobotConfig
+from nxtemu.robot.config import PAPER_ROBOT, DisturbanceConfig, MotorConfig, RobotConfig, WheelConfig
 from nxtemu.robot.motor import SETTLED_RAD, Motor, Segment, SpeedProfile
 
 TAU = PAPER_ROBOT.motor.time_constant_s
@@ -277,3 +277,20 @@ def test_a_transient_whose_remaining_angle_underflows_is_settled_from_its_start(
     assert tail.settles == 0.25
     assert Segment(0.25, 1.0, 3.0, 0.5 * SETTLED_RAD, 1.0, 0.0).settles == 0.25
     assert Segment(0.0, 1.0, 3.0, 2.0, 0.1, 0.0).settles == 0.1 * math.log(0.2 / SETTLED_RAD)
+
+
+@pytest.mark.parametrize("config", [PAPER_ROBOT, robot(deadband=8.0, battery_v=7.9),
+                                    dataclasses.replace(PAPER_ROBOT, power_offset=-0.5)],
+                         ids=["paper", "deadband", "negative offset"])
+def test_targets_at_many_powers_are_target_at_each_bit_for_bit(config):
+    """The trace works out each snapshot's law with Motor.targets, numpy's doubles in the
+    order Motor.target takes: the same w_ss and tau at every power, over 100 (no saturation),
+    negative, below the deadband and the offset, zero braking and coasting."""
+    motor = Motor(config, gain=0.97, wheel=WheelConfig(gain=1.03, time_scale=1.1))
+    powers = [0, 0.3, 0.4372, 0.5, 1, 7, 7.99, 8, 8.01, 33.3, 50, 99.9, 100, 100.5, 250, 1100]
+    powers += [-p for p in powers]
+    for coast in (False, True):
+        w_ss, tau = motor.targets(np.array(powers, dtype=float), np.full(len(powers), float(coast)))
+        expected = [motor.target(power, coast) for power in powers]
+        assert w_ss.tolist() == [w for w, _ in expected] and tau.tolist() == [t for _, t in expected]
+        assert [math.copysign(1, w) for w in w_ss] == [math.copysign(1, w) for w, _ in expected]

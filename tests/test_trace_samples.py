@@ -311,7 +311,8 @@ def test_the_pose_sums_add_each_run_of_rows_in_turn():
             for step in steps[line, head:head + length]:
                 total = total + step
                 expected[line].append(total)
-    assert np.array_equal(_chain(start, steps, first), expected)
+    sums = _chain(start[0] + 1j * start[1], steps[0] + 1j * steps[1], first)
+    assert np.array_equal(sums.real, expected[0]) and np.array_equal(sums.imag, expected[1])
 
 
 def test_columns_given_as_arrays_are_stored_as_rows_appended_one_by_one():

@@ -106,21 +106,16 @@ class TraceView:
         """Each snapshot's speed laws from its point on (`points`, a row each), a row of
         (w_ss, a, tau) of w_ss + a exp(-t / tau) for each port, then for the left and the right
         wheel: a = 0 once settled (Segment.approach), the wheels' in ground terms from the
-        speeds the plant started its piece with (DiffDrive.advance). Each motor's target at a
-        power is worked out once."""
+        speeds the plant started its piece with (DiffDrive.advance), the targets at each
+        snapshot's powers in one call a motor (Motor.targets)."""
         motors = (*self._motors, *self._wheels)
         inputs = as_table([snap.inputs for snap in snaps], 2 * len(motors))  # power, coast a motor
         targets = np.empty((len(snaps), 2 * len(motors)))
         for i, motor in enumerate(motors):
             if i >= len(self._motors) and motor in self._motors:  # a wheel that is a port: its targets
                 targets[:, 2 * i:2 * i + 2] = targets[:, 2 * self._motors.index(motor):][:, :2]
-                continue
-            # a key a (power, coast), exact whatever the power (without saturation it may be over
-            # 100): complex numbers sort and compare by both parts
-            own = inputs[:, 2 * i:2 * i + 2]
-            _, first, each = np.unique(own[:, 0] + 1j * own[:, 1], return_index=True, return_inverse=True)
-            found = [motor.target(power, bool(coast)) for power, coast in own[first].tolist()]
-            targets[:, 2 * i:2 * i + 2] = np.array(found)[each]
+            else:
+                targets[:, 2 * i], targets[:, 2 * i + 1] = motor.targets(inputs[:, 2 * i], inputs[:, 2 * i + 1])
         w_ss, tau = targets[:, 0::2], targets[:, 1::2]
         a = np.concatenate((points[:, SPEEDS::PORT_FIELDS], points[:, 5:7]), axis=1) - w_ss
         gains = np.array((1.0,) * len(self._motors) + self.plant.ground_gains(self._slip()))

@@ -254,6 +254,20 @@ class Motor:
         w_ss = math.radians(deg_s) * cfg.battery_v / cfg.nominal_v * self.gain
         return math.copysign(w_ss, power), cfg.time_constant_s * self.time_scale
 
+    def targets(self, powers: np.ndarray, coasts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """`target` at each of many powers and coast settings (arrays, a trace's snapshots), the
+        same operations in the same order on numpy's doubles, so the same values bit for bit."""
+        cfg, offset = self.config, self.robot.power_offset
+        magnitude = np.abs(powers)
+        stop = magnitude == 0
+        idle = stop | (magnitude < cfg.deadband) | (magnitude <= offset)
+        deg_s = (magnitude - offset) / self.robot.power_slope
+        w_ss = np.where(idle, 0.0, np.copysign(np.radians(deg_s) * cfg.battery_v / cfg.nominal_v * self.gain,
+                                               powers))
+        stopped = np.where(coasts != 0.0, cfg.coast_time_constant_s, cfg.brake_time_constant_s)
+        tau = np.where(stop, stopped, cfg.time_constant_s) * self.time_scale
+        return w_ss, tau
+
     def _dc_segments(self, dt: float, w0: float) -> tuple[Segment, ...]:
         """J dw/dt = Kt/Rm * u - beta * w - Fc * sign(w), solved exactly piece by piece.
 

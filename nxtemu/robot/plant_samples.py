@@ -183,10 +183,11 @@ def poses(pose0, left, right, lengths, s, since, c: float, b: float,
         qx, qy = _quadrature(t0, t, theta0.take(snap), near, c, b)
         first = t0 == 0.0
         first[0] = True
-        starts = np.stack((x0.take(snap), y0.take(snap)))
+        starts = _complex(x0, y0).take(snap)
         if t0[0] > 0.0:  # the first row goes on from the block before
-            starts[:, 0] = carry
-        x[rows], y[rows] = _chain(starts, np.stack((qx, qy)), first)
+            starts[0] = complex(*carry)
+        xy = _chain(starts, _complex(qx, qy), first)
+        x[rows], y[rows] = xy.real, xy.imag
         theta[rows] = _heading(theta0.take(snap), near, t, c / b)
     return x, y, theta
 
@@ -203,31 +204,40 @@ def _pose_at(x0, y0, theta0, wheels, t, c: float, b: float) -> tuple[np.ndarray,
 _RUN_CLASSES = (8, 64, 512)
 
 
+def _complex(x, y):
+    """x + 1j y, each part exactly x and y (with the sign of a zero: 1j * y would add 0.0 * y)."""
+    z = np.empty(len(x), dtype=complex)
+    z.real, z.imag = x, y
+    return z
+
+
 def _chain(start, steps, first):
     """start + steps[0] + steps[1] + ... added in turn over each run of rows from a `first`
-    (which holds the run's start), the sum after each step; `start` and `steps` a line each of
-    the quantities summed alike (x and y). Runs of a class of length are laid side by side, one
-    a line, so that one cumsum adds each in its order."""
+    (which holds the run's start), the sum after each step: x + 1j y (a complex sum adds each
+    part on its own, as the plant adds x and y). Runs of a class of length are laid side by
+    side, a column each, so that one cumsum down the table adds each in its order."""
     heads = np.flatnonzero(first)
-    lengths = np.diff(np.append(heads, steps.shape[-1]))
-    sums = np.empty(steps.shape)
+    lengths = np.diff(np.append(heads, len(steps)))
+    sums = np.empty(len(steps), dtype=complex)
     low = 0
     for width in _RUN_CLASSES:
         chosen = np.flatnonzero((lengths > low) & (lengths <= width))
         low = width
         if not len(chosen):
             continue
-        size = lengths[chosen]
-        run = np.repeat(np.arange(len(chosen)), size)  # each row's line in the table
-        rows = np.repeat(heads[chosen] - np.cumsum(size) + size, size) + np.arange(len(run))
-        place = rows - heads[chosen][run] + 1  # its column, after the start
-        table = np.zeros((len(steps), len(chosen), size.max() + 1))
-        table[:, :, 0] = start[:, heads[chosen]]
-        table[:, run, place] = steps[:, rows]
-        sums[:, rows] = np.cumsum(table, axis=2)[:, run, place]
+        size, runs = lengths[chosen], len(chosen)
+        every = runs == len(heads)
+        rows = np.arange(len(steps)) if every else (
+            np.repeat(heads[chosen] - np.cumsum(size) + size, size) + np.arange(size.sum()))
+        # each row's cell in the table, flat: its place in its run (after the start) down, its
+        # run across
+        cell = (rows - np.repeat(heads[chosen], size) + 1) * runs + np.repeat(np.arange(runs), size)
+        table = np.zeros((size.max() + 1, runs), dtype=complex)
+        table[0] = start[heads[chosen]]
+        table.reshape(-1)[cell] = steps if every else steps[rows]
+        sums[rows] = np.cumsum(table, axis=0).reshape(-1).take(cell)
     for head, length in zip(heads[lengths > low].tolist(), lengths[lengths > low].tolist()):
-        run = np.concatenate((start[:, head:head + 1], steps[:, head:head + length]), axis=1)
-        sums[:, head:head + length] = np.cumsum(run, axis=1)[:, 1:]
+        sums[head:head + length] = np.cumsum(np.concatenate((start[head:head + 1], steps[head:head + length])))[1:]
     return sums
 
 
@@ -264,23 +274,35 @@ def _quadrature(t0, t1, theta0, wheels, c: float, b: float) -> tuple[np.ndarray,
             continue
         width = span[rows] / n
         half = 0.5 * width
-        # each row's nodes: panel midpoints plus the Gauss-Legendre offsets, n * 4 of them
-        t = (t0[rows][:, None, None] + (np.arange(n) + 0.5)[None, :, None] * width[:, None, None]
-             + half[:, None, None] * _NODES[None, None, :]).reshape(len(width), -1)
+        # each row's nodes, n * 4 of them (panel midpoints plus the Gauss-Legendre offsets): a line
+        # a node and a column a row for a panel or two (numpy's loops then run along the rows), a
+        # line a row for more (as for the pose where a transient ends, a few rows of many panels).
+        # Either way a row's nodes are summed in their order, whatever the rows beside it.
+        t = (t0[rows] + ((np.arange(n) + 0.5)[:, None] * width)[:, None, :]
+             + _NODES[None, :, None] * half).reshape(-1, len(width))
+        lines = n <= 2
+        if not lines:
+            t = np.ascontiguousarray(t.T)
+
+        def per(v):
+            """A row's value, for each of its nodes."""
+            return v[rows] if lines else v[rows][:, None]
+
         # at the nodes each wheel's angle and speed come from one exp (the left wheel's serves
         # the right's where their time constants are the same): the angle as
         # w t + a tau (1 - exp(-t/tau)), which only the heading needs (a count would need _lag)
-        (w_l, a_l, tau_l), (w_r, a_r, tau_r) = (tuple(v[rows][:, None] for v in wheel)
-                                                for wheel in ((wl, al, tl), (wr, ar, tr)))
+        (w_l, a_l, tau_l), (w_r, a_r, tau_r) = ((per(v) for v in wheel) for wheel in ((wl, al, tl), (wr, ar, tr)))
         decay_l = np.exp(-t / tau_l)
-        decay_r = decay_l.copy()
-        other = np.flatnonzero(tau_l[:, 0] != tau_r[:, 0])
+        other = np.flatnonzero(tl[rows] != tr[rows])
+        decay_r = decay_l.copy() if len(other) else decay_l
         if len(other):
-            decay_r[other] = np.exp(-t[other] / tau_r[other])
+            by_row, t_rows = (decay_r.T, t.T) if lines else (decay_r, t)
+            by_row[other] = np.exp(-t_rows[other] / tr[rows][other][:, None])
         turned = (w_r * t + (a_r * tau_r) * (1.0 - decay_r)) - (w_l * t + (a_l * tau_l) * (1.0 - decay_l))
         speed = (w_l + a_l * decay_l) + (w_r + a_r * decay_r)
-        theta = theta0[rows][:, None] + (c / b) * turned
-        weighted = np.tile(weights, n)[None, :] * speed
-        qx[some[rows]] = half * (weighted * np.cos(theta)).sum(axis=1)
-        qy[some[rows]] = half * (weighted * np.sin(theta)).sum(axis=1)
+        theta = per(theta0) + (c / b) * turned
+        weighted = (np.tile(weights, n)[:, None] if lines else np.tile(weights, n)) * speed
+        axis = 0 if lines else 1
+        qx[some[rows]] = half * (weighted * np.cos(theta)).sum(axis=axis)
+        qy[some[rows]] = half * (weighted * np.sin(theta)).sum(axis=axis)
     return qx, qy
