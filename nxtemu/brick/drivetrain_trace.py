@@ -115,7 +115,8 @@ class TraceView:
             if i >= len(self._motors) and motor in self._motors:  # a wheel that is a port: its targets
                 targets[:, 2 * i:2 * i + 2] = targets[:, 2 * self._motors.index(motor):][:, :2]
             else:
-                targets[:, 2 * i], targets[:, 2 * i + 1] = motor.targets(inputs[:, 2 * i], inputs[:, 2 * i + 1])
+                power, coast = inputs[:, 2 * i], inputs[:, 2 * i + 1]
+                targets[:, 2 * i], targets[:, 2 * i + 1] = motor.targets(power, coast)
         w_ss, tau = targets[:, 0::2], targets[:, 1::2]
         a = np.concatenate((points[:, SPEEDS::PORT_FIELDS], points[:, 5:7]), axis=1) - w_ss
         gains = np.array((1.0,) * len(self._motors) + self.plant.ground_gains(self._slip()))

@@ -237,7 +237,8 @@ def _chain(start, steps, first):
         table.reshape(-1)[cell] = steps if every else steps[rows]
         sums[rows] = np.cumsum(table, axis=0).reshape(-1).take(cell)
     for head, length in zip(heads[lengths > low].tolist(), lengths[lengths > low].tolist()):
-        sums[head:head + length] = np.cumsum(np.concatenate((start[head:head + 1], steps[head:head + length])))[1:]
+        run = np.concatenate((start[head:head + 1], steps[head:head + length]))
+        sums[head:head + length] = np.cumsum(run)[1:]
     return sums
 
 
@@ -291,7 +292,7 @@ def _quadrature(t0, t1, theta0, wheels, c: float, b: float) -> tuple[np.ndarray,
         # at the nodes each wheel's angle and speed come from one exp (the left wheel's serves
         # the right's where their time constants are the same): the angle as
         # w t + a tau (1 - exp(-t/tau)), which only the heading needs (a count would need _lag)
-        (w_l, a_l, tau_l), (w_r, a_r, tau_r) = ((per(v) for v in wheel) for wheel in ((wl, al, tl), (wr, ar, tr)))
+        w_l, a_l, tau_l, w_r, a_r, tau_r = (per(v) for v in (wl, al, tl, wr, ar, tr))
         decay_l = np.exp(-t / tau_l)
         other = np.flatnonzero(tl[rows] != tr[rows])
         decay_r = decay_l.copy() if len(other) else decay_l
