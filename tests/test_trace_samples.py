@@ -243,16 +243,17 @@ def test_motor_states_follow_the_motor_stepwise():
         angles.append(motor.angle)
         speeds.append(motor.speed)
     one = np.array([len(times)])  # every row in the one snapshot
-    laws = np.array([[0.0], [0.0], [w_ss], [-w_ss], [tau], [1.0], [0.0], [0.0]])  # and its port
-    speed, degrees = port_columns(*laws, one, times, np.append(0.0, times[:-1]), False)
+    # a line a port (one) of a value a snapshot (one): its state, law and port
+    laws = np.array([[0.0], [0.0], [w_ss], [-w_ss], [tau], [1.0], [0.0], [0.0]])[:, None]
+    (speed,), (degrees,) = port_columns(*laws, one, times, np.append(0.0, times[:-1]), False)
     assert degrees == pytest.approx(np.degrees(angles), rel=1e-13, abs=1e-11)
     assert speed == pytest.approx(speeds, rel=1e-13)
     settled = np.array(speeds) == w_ss  # stepwise, the transient is dropped below SETTLED_RAD
     assert settled.any() and np.array_equal(speed == w_ss, settled)
     # reversed, reset at the 100th row, with an offset: the counts Motor.count gives there
     motor.direction, motor._zero, motor.encoder_offset = -1, angles[99], 0.4
-    laws[5:] = [[-1.0], [angles[99]], [0.4]]
-    _, counts = port_columns(*laws, one, times, np.append(0.0, times[:-1]), True)
+    laws[5:] = np.array([[-1.0], [angles[99]], [0.4]])[:, None]
+    _, (counts,) = port_columns(*laws, one, times, np.append(0.0, times[:-1]), True)
     assert counts.dtype == np.int64 and counts.tolist() == [motor.count(angle) for angle in angles]
     assert counts[99] == 0 and counts[-1] < -1000
 
@@ -265,9 +266,9 @@ def test_a_stopped_motor_holds_one_count():
     motor.speed = w0
     w_ss, tau = motor.target(0, False)
     times = np.arange(1, 401) * 0.01
-    laws = np.array([[0.0], [w0], [w_ss], [w0 - w_ss], [tau], [1.0], [0.0], [0.0]])
-    speed, count = port_columns(*laws, np.array([len(times)]), times,
-                                np.append(0.0, times[:-1]), True)
+    laws = np.array([[0.0], [w0], [w_ss], [w0 - w_ss], [tau], [1.0], [0.0], [0.0]])[:, None]
+    (speed,), (count,) = port_columns(*laws, np.array([len(times)]), times,
+                                      np.append(0.0, times[:-1]), True)
     stopped = speed == 0.0
     assert stopped[-1] and not stopped[0] and np.array_equal(stopped, np.cumsum(stopped) > 0)
     assert len(set(count[stopped].tolist())) == 1 and count[stopped][0] == count[-1] > 0

@@ -18,7 +18,7 @@ from typing import Callable, Protocol
 
 import numpy as np
 
-from nxtemu.robot.plant_batch import as_table
+from nxtemu.robot.plant_batch import as_column, as_table
 from nxtemu.robot.plant_samples import port_columns, poses
 
 # Implied samples held before they are evaluated, and the most rows and entries a block holds
@@ -248,8 +248,8 @@ class DeferredSamples:
         its grid index, the first implied sample after it (a row or an entry at t comes after
         the implied sample at t: that one was taken first)."""
         entries = as_table(self.entries, _ENTRY)
-        times = np.fromiter(self.times, dtype=np.int64, count=len(self.times))
-        row_mt = np.fromiter(self.motor_times, dtype=np.float64, count=len(self.times))
+        times = as_column(self.times, len(self.times), np.int64)
+        row_mt = as_column(self.motor_times, len(self.times))
         before = entries[:, 0].astype(np.int64)  # entry e comes before row before[e]
         entry_flags = entries[:, 4] + 2.0 * entries[:, 5] + 4.0 * entries[:, 6]
         # each row's entry: the last of those before it (their count up to it, less one)
@@ -325,11 +325,12 @@ class DeferredSamples:
         # int64 unless one is a float
         powers = np.array([snap.powers for snap in snaps]).T.repeat(lengths, axis=1)
         columns: list = [t, *pose]
+        # the ports side by side: a line a port of each of angle, speed, direction, zero, offset
+        state = points[_POINT:_POINT + PORTS * PORT_FIELDS].reshape(PORTS, PORT_FIELDS, -1).transpose(1, 0, 2)
+        law = laws[:3 * PORTS].reshape(PORTS, 3, -1).transpose(1, 0, 2)  # w_ss, a, tau, a line a port
+        speeds, encoders = port_columns(*state[:2], *law, *state[2:], lengths, s, since, self.quantised)
         for p in range(PORTS):
-            state = points[_POINT + PORT_FIELDS * p:][:PORT_FIELDS]  # angle, speed, direction, zero, offset
-            speed, encoder = port_columns(*state[:2], *laws[3 * p:3 * p + 3], *state[2:], lengths, s, since,
-                                          self.quantised)
-            columns += [powers[p], speed, encoder, (flags >> p) & 1]
+            columns += [powers[p], speeds[p], encoders[p], (flags >> p) & 1]
         if self.watch:
             watched = np.array(self.watched, dtype=float).reshape(-1, len(self.watch))
             columns += list(watched.T)

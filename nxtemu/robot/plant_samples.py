@@ -80,10 +80,11 @@ def counts(angle, direction, zero, offset, quantised: bool):
 
 def port_columns(angle0, speed0, w_ss, a, tau, direction, zero, offset, lengths, s, since,
                  quantised: bool) -> tuple[np.ndarray, np.ndarray]:
-    """A first-order motor's speed and encoder count in the program's direction at each row:
-    from its snapshot's angle0 and speed0 toward w_ss with time constant tau, a = speed0 - w_ss
-    (0 once settled: Segment.approach), seen through the port's direction, encoder zero and
-    offset (Motor.encoder; exact degrees unless `quantised`).
+    """First-order motors' speeds and encoder counts in the program's direction at each row, a
+    line a port: each from its snapshot's angle0 and speed0 toward w_ss with time constant tau,
+    a = speed0 - w_ss (0 once settled: Segment.approach), seen through the port's direction,
+    encoder zero and offset (Motor.encoder; exact degrees unless `quantised`). The snapshots'
+    values come a line a port (the ports side by side, so that numpy's calls serve all).
 
     A motor brought to each sample and event drops its transient once it starts a step from
     `since` past the transient's settling time (Motor.advance), and from then on turns at
@@ -92,33 +93,38 @@ def port_columns(angle0, speed0, w_ss, a, tau, direction, zero, offset, lengths,
     Rows that hold their snapshot's point or its stop take it from a table of a value a
     snapshot; the others are worked out."""
     still = (a == 0.0) & (speed0 == 0.0) & (w_ss == 0.0)  # Motor.advance: unmoved
-    if still.all():  # a port with nothing on it
-        return ((direction * speed0).repeat(lengths),
-                counts(angle0, direction, zero, offset, quantised).repeat(lengths))
+    if still.all():  # nothing on any port
+        return ((direction * speed0).repeat(lengths, axis=1),
+                counts(angle0, direction, zero, offset, quantised).repeat(lengths, axis=1))
     tau = _safe(a, tau)
     settle = settle_times(a, tau)
     settled = angle0 + _angle(w_ss, a, tau, settle) + 0.0  # where the transient is gone
-    moving = (s > 0.0) & ~still.repeat(lengths)
-    late = since >= settle.repeat(lengths)
-    held = moving & late & (w_ss == 0.0).repeat(lengths)  # stopped: at `settled` from then on
-    index = np.arange(len(lengths)).repeat(lengths) + len(angle0) * held  # its point, or its stop
-    twice = np.concatenate((direction, direction))
-    speed = (twice * np.concatenate((speed0, w_ss + 0.0))).take(index)
-    encoder = counts(np.concatenate((angle0, settled)), twice, np.concatenate((zero, zero)),
-                     np.concatenate((offset, offset)), quantised).take(index)
-    rows = np.flatnonzero(moving & ~held)
+    moving = (s > 0.0) & ~still.repeat(lengths, axis=1)
+    late = since >= settle.repeat(lengths, axis=1)
+    held = moving & late & (w_ss == 0.0).repeat(lengths, axis=1)  # stopped: at `settled` from then on
+    # each row's value in a table of the points, then the stops, a port after another: flat
+    cells = w_ss.size
+    index = np.arange(cells).reshape(w_ss.shape).repeat(lengths, axis=1) + cells * held
+    def both(first, then):
+        return np.concatenate((first, then), axis=None)
+
+    twice = both(direction, direction)
+    speed = (twice * both(speed0, w_ss + 0.0)).take(index)
+    encoder = counts(both(angle0, settled), twice, both(zero, zero), both(offset, offset), quantised)
+    encoder = encoder.take(index)
+    rows = np.flatnonzero(moving & ~held)  # flat, a port's rows after another's
     if not len(rows):
         return speed, encoder
-    snap, t = index.take(rows), s.take(rows)  # (not held: its snapshot's index)
+    snap, t = index.take(rows), s.take(rows % len(s))  # (not held: its snapshot's cell)
+    angle0, settled, settle, zero, offset, direction = (
+        v.take(snap) for v in (angle0, settled, settle, zero, offset, direction))
     w, a, tau = w_ss.take(snap), a.take(snap), tau.take(snap)
     decay = np.exp(-t / tau)  # -t / tau is -(t / tau), bit for bit
     steady = late.take(rows)
-    angle = np.where(steady, settled.take(snap) + w * (t - settle.take(snap)),
-                     angle0.take(snap) + _angle(w, a, tau, t, decay))
+    angle = np.where(steady, settled + w * (t - settle), angle0 + _angle(w, a, tau, t, decay))
     turning = np.where(steady, w + 0.0 * t, w + a * decay)
-    direction = direction.take(snap)
-    speed[rows] = direction * turning
-    encoder[rows] = counts(angle, direction, zero.take(snap), offset.take(snap), quantised)
+    speed.put(rows, direction * turning)
+    encoder.put(rows, counts(angle, direction, zero, offset, quantised))
     return speed, encoder
 
 
