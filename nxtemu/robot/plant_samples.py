@@ -163,14 +163,37 @@ def poses(pose0, left, right, lengths, s, since, c: float, b: float,
     settle = np.maximum(settle_times(al, tl), settle_times(ar, tr))
     moving = (s > 0.0) & ~still.repeat(lengths)
     late = moving & (s >= settle.repeat(lengths))
-    if late.any():
-        at = np.flatnonzero(late)
-        there = np.arange(len(lengths)).repeat(lengths).take(at)
-        # the snapshots whose transients end here (rows in time order): their poses then
-        gone = there[np.append(True, there[1:] != there[:-1])]
-        star = np.empty((3, len(x0)))
-        star[:, gone] = _pose_at(x0[gone], y0[gone], theta0[gone], tuple(w[gone] for w in wheels),
-                                 settle[gone], c, b)
+    index = np.arange(len(lengths)).repeat(lengths)  # each row's snapshot
+    at = np.flatnonzero(late)
+    there = index.take(at)
+    # the snapshots whose transients end in this block, and each one's first row after: a step
+    # to where the transient ends goes before that row (from the row before it, as the plant
+    # would cut its step there), and the rows after are on an arc from the pose there
+    ends = np.append(True, there[1:] != there[:-1]) if len(at) else np.zeros(0, dtype=bool)
+    gone, ends = there[ends], at[ends]
+    rows = np.flatnonzero(moving & ~late)
+    steps = len(rows) + len(gone)
+    star = np.empty((3, len(x0)))
+    if steps:
+        # the transient's steps, the rows' and (in order among them) those to the ends
+        to_end = np.searchsorted(rows, ends) + np.arange(len(ends))
+        of_row = np.ones(steps, dtype=bool)
+        of_row[to_end] = False
+        snap, t, t0 = np.empty(steps, dtype=np.int64), np.empty(steps), np.empty(steps)
+        snap[of_row], t[of_row], t0[of_row] = index.take(rows), s.take(rows), since.take(rows)
+        snap[to_end], t[to_end], t0[to_end] = gone, settle.take(gone), since.take(ends)
+        near = tuple(w.take(snap) for w in wheels)
+        qx, qy = _quadrature(t0, t, theta0.take(snap), near, c, b)
+        first = t0 == 0.0
+        first[0] = True
+        starts = _complex(x0, y0).take(snap)
+        if t0[0] > 0.0:  # the first step goes on from the block before
+            starts[0] = complex(*carry)
+        xy = _chain(starts, _complex(qx, qy), first)
+        heading = _heading(theta0.take(snap), near, t, c / b)
+        x[rows], y[rows], theta[rows] = xy.real[of_row], xy.imag[of_row], heading[of_row]
+        star[:, gone] = xy.real[to_end], xy.imag[to_end], heading[to_end]
+    if len(at):
         rest = (wl == 0.0) & (wr == 0.0)  # stopped once settled: where it stopped, + 0.0 as an arc of 0
         stopped = rest.take(there)
         if stopped.any():
@@ -181,27 +204,7 @@ def poses(pose0, left, right, lengths, s, since, c: float, b: float,
         if len(at):
             x[at], y[at], theta[at] = _arcs(*star.take(there, axis=1), wl.take(there), wr.take(there),
                                             s.take(at) - settle.take(there), c, b)
-    rows = np.flatnonzero(moving & ~late)
-    if len(rows):
-        snap = np.arange(len(lengths)).repeat(lengths).take(rows)
-        t, t0 = s.take(rows), since.take(rows)
-        near = tuple(w.take(snap) for w in wheels)
-        qx, qy = _quadrature(t0, t, theta0.take(snap), near, c, b)
-        first = t0 == 0.0
-        first[0] = True
-        starts = _complex(x0, y0).take(snap)
-        if t0[0] > 0.0:  # the first row goes on from the block before
-            starts[0] = complex(*carry)
-        xy = _chain(starts, _complex(qx, qy), first)
-        x[rows], y[rows] = xy.real, xy.imag
-        theta[rows] = _heading(theta0.take(snap), near, t, c / b)
     return x, y, theta
-
-
-def _pose_at(x0, y0, theta0, wheels, t, c: float, b: float) -> tuple[np.ndarray, ...]:
-    """The pose at t after (x0, y0, theta0), each a value a snapshot, in one quadrature."""
-    qx, qy = _quadrature(np.zeros(t.shape), t, theta0, wheels, c, b)
-    return x0 + qx, y0 + qy, _heading(theta0, wheels, t, c / b)
 
 
 # Runs of rows are added up in tables, one for the runs of each class of length (a table's
