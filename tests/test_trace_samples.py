@@ -274,6 +274,32 @@ def test_a_stopped_motor_holds_one_count():
     assert len(set(count[stopped].tolist())) == 1 and count[stopped][0] == count[-1] > 0
 
 
+def test_ports_side_by_side_are_each_port_on_its_own():
+    """port_columns takes the ports a line each; each line's speeds and counts are what that
+    port alone gives, bit for bit: one at rest, one braking to a stop from full speed, one
+    reversed with an offset driving toward a target from standstill, over two snapshots."""
+    motor = Motor(PAPER_ROBOT)
+    full = motor.target(100, False)[0]
+    (brake, tau_b), (drive, tau) = motor.target(0, False), motor.target(60, False)
+    lengths = np.array([150, 250])
+    s = np.concatenate((np.arange(150) * 0.01, np.arange(250) * 0.01))
+    since = np.concatenate(([0.0], s[:149], [0.0], s[150:-1]))
+    # a line a port, a value a snapshot: angle0, speed0, w_ss, a, tau, direction, zero, offset
+    ports = np.array([
+        [[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [tau, tau], [1.0, 1.0], [0.0, 0.0], [0.0, 0.0]],
+        [[0.0, 30.0], [full, 1.0], [brake, brake], [full - brake, 1.0 - brake], [tau_b, tau_b], [1.0, 1.0],
+         [0.0, 0.0], [0.0, 0.0]],
+        [[0.0, 5.0], [0.0, 3.0], [drive, drive], [-drive, 3.0 - drive], [tau, tau], [-1.0, -1.0], [0.5, 0.5],
+         [0.4, 0.4]]]).transpose(1, 0, 2)
+    for quantised in (True, False):
+        speeds, counts = port_columns(*ports, lengths, s, since, quantised)
+        for p in range(3):
+            alone = port_columns(*ports[:, p:p + 1], lengths, s, since, quantised)
+            assert np.array_equal(speeds[p], alone[0][0]) and np.array_equal(counts[p], alone[1][0])
+        assert counts.dtype == (np.int64 if quantised else np.float64)
+        assert (speeds[0] == 0.0).all() and speeds[1][-1] == 0.0 and speeds[2][-1] != 0.0
+
+
 def test_poses_follow_the_plant_stepwise():
     plant, left, right = DiffDrive(PAPER_ROBOT, Pose(0.2, -0.1, 0.5)), Motor(PAPER_ROBOT), Motor(PAPER_ROBOT)
     left.command(30)

@@ -120,7 +120,7 @@ class Trace:
         column = self._data[i]
         if _WIDER.index(code) > _WIDER.index(column.typecode):
             column = self._data[i] = array(code, column)
-        column.frombytes(np.ascontiguousarray(values, dtype=_DTYPES[column.typecode]).tobytes())
+        column.frombytes(memoryview(np.ascontiguousarray(values, dtype=_DTYPES[column.typecode])).cast("B"))
 
     def _widen(self, i: int, value: float | list) -> None:
         """Widen column i to the narrowest code that holds it and `value` (or a list of them)."""
