@@ -165,6 +165,31 @@ def test_where_blocks_split_the_samples_changes_nothing(run_robotc, monkeypatch)
     assert split == whole and len(whole) == 6108  # 165 blocks of 37
 
 
+
+# The transients end while the wheels keep driving, a block or more before the last rows of
+# their snapshot: then, after motor A's command, a snapshot whose wheels have no transient left,
+# and after an encoder reset another.
+DRIVE_ON = """
+task main() {
+  motor[motorB] = 50; motor[motorC] = 30; wait1Msec(2500);
+  motor[motorA] = 40; wait1Msec(1000);
+  nMotorEncoder[motorB] = 0; wait1Msec(500);
+}
+"""
+
+
+@pytest.mark.parametrize("block", [1, 2, 37])
+def test_blocks_after_the_one_where_a_transient_ended_go_on_on_its_arc(run_robotc, monkeypatch, block):
+    """The rows after a transient has ended are on the arc from where it ended, also in the
+    blocks after the one it ended in: those go on from that pose, not from their last row's
+    (which would add that row's arc again)."""
+    def run():
+        return run_robotc(DRIVE_ON, time_limit_s=5, trace_period_s=0.01).trace
+    whole = run()
+    assert_stepwise(whole.arrays(), stepwise(monkeypatch, run).arrays())
+    monkeypatch.setattr("nxtemu.brick.trace_samples.BLOCK", block)
+    assert run() == whole
+
 # Motor writes every millisecond, motor C's changing its power at each (a law change, an
 # entry), motor B's not at first (a row only: rows fill a block), then at each too (entries fill
 # it first), with saturated writes among them, and a trace period of 0.1 s: a block fills long
@@ -314,7 +339,7 @@ def test_poses_follow_the_plant_stepwise():
         right.advance(0.013)
     c, b = PAPER_ROBOT.wheel_radius, PAPER_ROBOT.axle_length
     one = np.array([len(times)])
-    x, y, theta = poses(np.array([[0.2], [-0.1], [0.5]]), np.array([[wl], [-wl], [tl]]),
+    x, y, theta, _ = poses(np.array([[0.2], [-0.1], [0.5]]), np.array([[wl], [-wl], [tl]]),
                         np.array([[wr], [-wr], [tr]]), one, times, np.append(0.0, times[:-1]), c, b)
     assert np.column_stack((x, y, theta)) == pytest.approx(np.array(expected), abs=1e-13)
     assert math.isclose(theta[-1], 0.5 + c / b * (right.angle - left.angle), abs_tol=1e-13)

@@ -131,8 +131,8 @@ class DeferredSamples:
         self.start_ns = self.taken_ns = 0  # the block's implied samples: start_ns, ... before taken_ns
         self.block = BLOCK
         self.due_ns = self.block * period_ns  # when the implied samples fill a block
-        # where the last block ended: its last row's s (plant, motors), x, y, and where the motors'
-        # step to it began
+        # where the last block ended: its last row's s (plant, motors), the x and y the next block's
+        # sums go on from (poses' onward), and where the motors' step to it began
         self.carry: tuple[float, float, float, float, float] | None = None
         _keep_heap()
         drive.trace_log = self
@@ -319,9 +319,9 @@ class DeferredSamples:
         since = np.maximum(before, motor_time - motor_t0)
         c, b = self.geometry
         wheels = 3 * PORTS
-        pose = poses(points[2:5], laws[wheels:wheels + 3], laws[wheels + 3:], lengths, s_plant,
-                     before_plant, c, b, None if carry is None else carry[2:4])
-        self.carry = (s_plant[-1], s[-1], pose[0][-1], pose[1][-1], before[-1]) if which[-1] == last else None
+        *pose, onward = poses(points[2:5], laws[wheels:wheels + 3], laws[wheels + 3:], lengths, s_plant,
+                              before_plant, c, b, None if carry is None else carry[2:4])
+        self.carry = (s_plant[-1], s[-1], *onward, before[-1]) if which[-1] == last else None
         # int64 unless one is a float
         powers = np.array([snap.powers for snap in snaps]).T.repeat(lengths, axis=1)
         columns: list = [t, *pose]

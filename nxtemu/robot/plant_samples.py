@@ -142,7 +142,7 @@ def _arcs(x, y, theta, wl, wr, h, c: float, b: float) -> tuple[np.ndarray, ...]:
 
 
 def poses(pose0, left, right, lengths, s, since, c: float, b: float,
-          carry: tuple[float, float] | None = None) -> tuple[np.ndarray, ...]:
+          carry: tuple[float, float] | None = None) -> tuple:
     """The pose at each row, x, y and theta, from its snapshot's pose0 = (x0, y0, theta0) while
     the wheels' ground speeds follow left = (w_ss, a, tau) and right (first-order, as
     DiffDrive.advance scales them), on a robot of wheel radius c and axle b.
@@ -153,7 +153,9 @@ def poses(pose0, left, right, lengths, s, since, c: float, b: float,
     length. The sums start from the snapshot's x0 and y0, or, for the first row if it goes on
     from a row before its block (since > 0), from `carry`, the (x, y) there. Once both
     transients are gone the robot is on an exact arc, from its pose at that instant (worked out
-    once a snapshot)."""
+    once a snapshot). Also returns `onward`, the carry of a block that goes on from the last
+    row: its (x, y), or, once its snapshot's transient is gone, the (x, y) where it went, as the
+    rows after are on the arc from there (not from the last row, which is on it already)."""
     (x0, y0, theta0), (wl, al, tl), (wr, ar, tr) = pose0, left, right
     at_rest = np.where(s > 0.0, 0.0, -0.0)  # a plant brought to a row adds 0.0, as it does here
     x, y, theta = (v.repeat(lengths) + at_rest for v in (x0, y0, theta0))
@@ -204,7 +206,10 @@ def poses(pose0, left, right, lengths, s, since, c: float, b: float,
         if len(at):
             x[at], y[at], theta[at] = _arcs(*star.take(there, axis=1), wl.take(there), wr.take(there),
                                             s.take(at) - settle.take(there), c, b)
-    return x, y, theta
+    # (a block going on after the end: its first row's step to the end is empty, so the pose
+    # there is this one again, + 0)
+    onward = (star[0, index[-1]], star[1, index[-1]]) if late[-1] else (x[-1], y[-1])
+    return x, y, theta, onward
 
 
 # Runs of rows are added up in tables, one for the runs of each class of length (a table's
