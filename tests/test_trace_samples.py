@@ -15,7 +15,7 @@ from nxtemu.brick.trace_samples import BLOCK, DeferredSamples
 from nxtemu.robot.config import PAPER_ROBOT
 from nxtemu.robot.motor import Motor
 from nxtemu.robot.plant import DiffDrive
-from nxtemu.robot.plant_samples import _chain, port_columns, poses
+from nxtemu.robot.plant_samples import _chain, _quadrature, port_columns, poses
 from nxtemu.robot.pose import Pose
 
 # Odometry on the encoders, motor writes every 30 ms (most of them the power already applied),
@@ -366,6 +366,27 @@ def test_the_pose_sums_add_each_run_of_rows_in_turn():
     sums = _chain(start[0] + 1j * start[1], steps[0] + 1j * steps[1], first)
     assert np.array_equal(sums.real, expected[0]) and np.array_equal(sums.imag, expected[1])
 
+
+
+def test_a_rows_quadrature_is_the_same_whatever_rows_are_beside_it():
+    """_quadrature works out the rows of a number of panels together; each row's increments
+    are the same alone as among others (so where a block splits the rows changes nothing), for
+    one panel to many, equal and different time constants."""
+    rng = np.random.default_rng(3)
+    rows = 300
+    tl = rng.choice([0.02, 0.05, 0.5], rows)
+    tr = np.where(rng.random(rows) < 0.5, tl, 2 * tl)
+    t0 = rng.uniform(0.0, 0.3, rows)
+    t1 = t0 + rng.choice([0.004, 0.01, 0.02, 0.03, 0.05, 0.2], rows)
+    theta0 = rng.uniform(-3.0, 3.0, rows)
+    (wl, al), (wr, ar) = rng.uniform(-20.0, 20.0, (2, 2, rows))
+    wheels = (wl, al, tl, wr, ar, tr)
+    c, b = PAPER_ROBOT.wheel_radius, PAPER_ROBOT.axle_length
+    qx, qy = _quadrature(t0, t1, theta0, wheels, c, b)
+    for i in range(rows):
+        one = slice(i, i + 1)
+        alone = _quadrature(t0[one], t1[one], theta0[one], tuple(w[one] for w in wheels), c, b)
+        assert (alone[0][0], alone[1][0]) == (qx[i], qy[i]), i
 
 def test_columns_given_as_arrays_are_stored_as_rows_appended_one_by_one():
     columns = column_names([])[:4]

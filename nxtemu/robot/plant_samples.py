@@ -317,7 +317,22 @@ def _quadrature(t0, t1, theta0, wheels, c: float, b: float) -> tuple[np.ndarray,
         speed = (w_l + a_l * decay_l) + (w_r + a_r * decay_r)
         theta = per(theta0) + (c / b) * turned
         weighted = (np.tile(weights, n)[:, None] if lines else np.tile(weights, n)) * speed
-        axis = 0 if lines else 1
-        qx[some[rows]] = half * (weighted * np.cos(theta)).sum(axis=axis)
-        qy[some[rows]] = half * (weighted * np.sin(theta)).sum(axis=axis)
+        total = _down if lines else _along
+        qx[some[rows]] = half * total(weighted * np.cos(theta))
+        qy[some[rows]] = half * total(weighted * np.sin(theta))
     return qx, qy
+
+
+def _down(v):
+    """The sum down each column of v, a line added after another: numpy's sum(axis=0) does so
+    for two columns or more, but a column alone is a 1-d sum to it, paired for 8 values or more
+    (a row alone in its group, or not, would differ in round-off)."""
+    total = v[0].copy()
+    for line in v[1:]:
+        total += line
+    return total
+
+
+def _along(v):
+    """The sum along each line of v (numpy's pairwise sum of a line, whatever the lines beside it)."""
+    return v.sum(axis=1)
