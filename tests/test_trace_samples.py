@@ -345,6 +345,28 @@ def test_poses_follow_the_plant_stepwise():
     assert math.isclose(theta[-1], 0.5 + c / b * (right.angle - left.angle), abs_tol=1e-13)
 
 
+
+@pytest.mark.parametrize("power", [0, 60], ids=["held", "arc"])
+def test_poses_split_at_any_row_go_on_from_the_carry(power):
+    """A snapshot's rows split in two at any row, before, at or after the one where the
+    transient ends, the second part going on from the first's `onward`: the poses of the rows
+    evaluated at once, bit for bit (braked to a stop: held there; else on the arc from there)."""
+    left, right = Motor(PAPER_ROBOT), Motor(PAPER_ROBOT)
+    left.speed, right.speed = left.target(100, False)[0], 3.0
+    right.command(power)
+    laws = [np.array([[w], [m.speed - w], [tau]]) for m in (left, right)
+            for w, tau in [m._first_order_target()]]
+    s = np.arange(1, 61) * 0.05
+    since = np.append(0.0, s[:-1])
+    c, b, pose0 = PAPER_ROBOT.wheel_radius, PAPER_ROBOT.axle_length, np.array([[0.2], [-0.1], [0.5]])
+    *whole, _ = poses(pose0, *laws, np.array([60]), s, since, c, b)
+    for k in range(1, 60):
+        *head, onward = poses(pose0, *laws, np.array([k]), s[:k], since[:k], c, b)
+        *tail, _ = poses(pose0, *laws, np.array([60 - k]), s[k:], since[k:], c, b, onward)
+        assert all(np.array_equal(np.append(h, t), w) for h, t, w in zip(head, tail, whole)), k
+    moved = np.diff(whole[0][-10:]) != 0.0
+    assert moved.all() if power else not moved.any()
+
 def test_the_pose_sums_add_each_run_of_rows_in_turn():
     """x and y add up a row's step after another, from each run's start, bit for bit as a loop
     does (so where a block splits a run changes nothing), for runs of every class of length."""
