@@ -15,7 +15,7 @@ from nxtemu.brick.trace_samples import BLOCK, DeferredSamples
 from nxtemu.robot.config import PAPER_ROBOT
 from nxtemu.robot.motor import Motor
 from nxtemu.robot.plant import DiffDrive
-from nxtemu.robot.plant_samples import _chain, port_columns, poses
+from nxtemu.robot.plant_samples import _chain, _quadrature, port_columns, poses
 from nxtemu.robot.pose import Pose
 
 # Odometry on the encoders, motor writes every 30 ms (most of them the power already applied),
@@ -164,6 +164,31 @@ def test_where_blocks_split_the_samples_changes_nothing(run_robotc, monkeypatch)
     split = run_robotc(PROGRAM, time_limit_s=8, trace_period_s=0.001).trace
     assert split == whole and len(whole) == 6108  # 165 blocks of 37
 
+
+
+# The transients end while the wheels keep driving, a block or more before the last rows of
+# their snapshot: then, after motor A's command, a snapshot whose wheels have no transient left,
+# and after an encoder reset another.
+DRIVE_ON = """
+task main() {
+  motor[motorB] = 50; motor[motorC] = 30; wait1Msec(2500);
+  motor[motorA] = 40; wait1Msec(1000);
+  nMotorEncoder[motorB] = 0; wait1Msec(500);
+}
+"""
+
+
+@pytest.mark.parametrize("block", [1, 2, 37])
+def test_blocks_after_the_one_where_a_transient_ended_go_on_on_its_arc(run_robotc, monkeypatch, block):
+    """The rows after a transient has ended are on the arc from where it ended, also in the
+    blocks after the one it ended in: those go on from that pose, not from their last row's
+    (which would add that row's arc again)."""
+    def run():
+        return run_robotc(DRIVE_ON, time_limit_s=5, trace_period_s=0.01).trace
+    whole = run()
+    assert_stepwise(whole.arrays(), stepwise(monkeypatch, run).arrays())
+    monkeypatch.setattr("nxtemu.brick.trace_samples.BLOCK", block)
+    assert run() == whole
 
 # Motor writes every millisecond, motor C's changing its power at each (a law change, an
 # entry), motor B's not at first (a row only: rows fill a block), then at each too (entries fill
@@ -314,11 +339,33 @@ def test_poses_follow_the_plant_stepwise():
         right.advance(0.013)
     c, b = PAPER_ROBOT.wheel_radius, PAPER_ROBOT.axle_length
     one = np.array([len(times)])
-    x, y, theta = poses(np.array([[0.2], [-0.1], [0.5]]), np.array([[wl], [-wl], [tl]]),
+    x, y, theta, _ = poses(np.array([[0.2], [-0.1], [0.5]]), np.array([[wl], [-wl], [tl]]),
                         np.array([[wr], [-wr], [tr]]), one, times, np.append(0.0, times[:-1]), c, b)
     assert np.column_stack((x, y, theta)) == pytest.approx(np.array(expected), abs=1e-13)
     assert math.isclose(theta[-1], 0.5 + c / b * (right.angle - left.angle), abs_tol=1e-13)
 
+
+
+@pytest.mark.parametrize("power", [0, 60], ids=["held", "arc"])
+def test_poses_split_at_any_row_go_on_from_the_carry(power):
+    """A snapshot's rows split in two at any row, before, at or after the one where the
+    transient ends, the second part going on from the first's `onward`: the poses of the rows
+    evaluated at once, bit for bit (braked to a stop: held there; else on the arc from there)."""
+    left, right = Motor(PAPER_ROBOT), Motor(PAPER_ROBOT)
+    left.speed, right.speed = left.target(100, False)[0], 3.0
+    right.command(power)
+    laws = [np.array([[w], [m.speed - w], [tau]]) for m in (left, right)
+            for w, tau in [m._first_order_target()]]
+    s = np.arange(1, 61) * 0.05
+    since = np.append(0.0, s[:-1])
+    c, b, pose0 = PAPER_ROBOT.wheel_radius, PAPER_ROBOT.axle_length, np.array([[0.2], [-0.1], [0.5]])
+    *whole, _ = poses(pose0, *laws, np.array([60]), s, since, c, b)
+    for k in range(1, 60):
+        *head, onward = poses(pose0, *laws, np.array([k]), s[:k], since[:k], c, b)
+        *tail, _ = poses(pose0, *laws, np.array([60 - k]), s[k:], since[k:], c, b, onward)
+        assert all(np.array_equal(np.append(h, t), w) for h, t, w in zip(head, tail, whole)), k
+    moved = np.diff(whole[0][-10:]) != 0.0
+    assert moved.all() if power else not moved.any()
 
 def test_the_pose_sums_add_each_run_of_rows_in_turn():
     """x and y add up a row's step after another, from each run's start, bit for bit as a loop
@@ -341,6 +388,27 @@ def test_the_pose_sums_add_each_run_of_rows_in_turn():
     sums = _chain(start[0] + 1j * start[1], steps[0] + 1j * steps[1], first)
     assert np.array_equal(sums.real, expected[0]) and np.array_equal(sums.imag, expected[1])
 
+
+
+def test_a_rows_quadrature_is_the_same_whatever_rows_are_beside_it():
+    """_quadrature works out the rows of a number of panels together; each row's increments
+    are the same alone as among others (so where a block splits the rows changes nothing), for
+    one panel to many, equal and different time constants."""
+    rng = np.random.default_rng(3)
+    rows = 300
+    tl = rng.choice([0.02, 0.05, 0.5], rows)
+    tr = np.where(rng.random(rows) < 0.5, tl, 2 * tl)
+    t0 = rng.uniform(0.0, 0.3, rows)
+    t1 = t0 + rng.choice([0.004, 0.01, 0.02, 0.03, 0.05, 0.2], rows)
+    theta0 = rng.uniform(-3.0, 3.0, rows)
+    (wl, al), (wr, ar) = rng.uniform(-20.0, 20.0, (2, 2, rows))
+    wheels = (wl, al, tl, wr, ar, tr)
+    c, b = PAPER_ROBOT.wheel_radius, PAPER_ROBOT.axle_length
+    qx, qy = _quadrature(t0, t1, theta0, wheels, c, b)
+    for i in range(rows):
+        one = slice(i, i + 1)
+        alone = _quadrature(t0[one], t1[one], theta0[one], tuple(w[one] for w in wheels), c, b)
+        assert (alone[0][0], alone[1][0]) == (qx[i], qy[i]), i
 
 def test_columns_given_as_arrays_are_stored_as_rows_appended_one_by_one():
     columns = column_names([])[:4]
