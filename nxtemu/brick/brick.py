@@ -150,12 +150,13 @@ class Brick:
         (nxtemu.brick.trace_samples); otherwise each sample is taken by `sample`."""
         recorder = self._recorder
         deferred = recorder.deferred if recorder is not None else None
-        self.motors.rows = self._implied = None
+        self._implied = None
         if deferred is not None:
             deferred.implicit = not deferred.watch and self._timeline is None
             if deferred.implicit:
-                self.motors.rows = self._implied = deferred
+                self._implied = deferred
             recorder.next_ns = deferred.due_ns if deferred.implicit else 0
+        self.motors.log_rows(self._implied)
 
     def sync(self, t_ns: int) -> None:
         """Bring the drivetrain to time t (never backwards), taking the trace's samples on the

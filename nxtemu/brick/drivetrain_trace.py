@@ -90,8 +90,12 @@ class TraceView:
         left, right = self._wheels
         point = self._point
         if point is None or point[0] != self.motor_time or point[1] != self._plant_time:
+            # unpacked first: a list display with a starred item appends each item after it
+            # one by one (this runs at most law changes)
+            x, y, theta = self.plant.pose
+            speed_l, speed_r = self._plant_speeds
             point = self._point = [
-                self.motor_time, self._plant_time, *self.plant.pose, *self._plant_speeds,
+                self.motor_time, self._plant_time, x, y, theta, speed_l, speed_r,
                 m0.angle, m0.speed, m0.direction, m0._zero, m0.encoder_offset,
                 m1.angle, m1.speed, m1.direction, m1._zero, m1.encoder_offset,
                 m2.angle, m2.speed, m2.direction, m2._zero, m2.encoder_offset]

@@ -34,9 +34,14 @@ class MotorPorts:
         self.synced_now = synced_now  # brings the drivetrain to now; returns now in ns
         self.sample = sample  # takes the trace's sample at a time in ns
         self.tracing = False  # the brick's recorder is set (sample does nothing without one)
-        # the trace's log when a command's row goes straight to it (DeferredSamples.row, which
-        # set_power writes out)
+        # The trace's log when a command's row goes straight to it (`log_rows`), with its two
+        # lists, which set_power appends to while the block has room for the row
+        # (DeferredSamples.command, written out; the log keeps the lists from block to block):
+        # no room without such a log, so that each row takes the general path, `_row`.
         self.rows: DeferredSamples | None = None
+        self.row_times: list[int] | tuple = ()
+        self.row_motor_times: list[float] | tuple = ()
+        self.row_room = 0
         self.powers = [0, 0, 0]  # as written
         self.encoder_targets = [0, 0, 0]
         self.saturated = [False, False, False]  # the last command on each port was clamped
@@ -123,15 +128,35 @@ class MotorPorts:
             clamped = d.set_power(port, power)
             if clamped != self.saturated[port]:
                 self._saturated(port, clamped)
+            if self.tracing:
+                self._row(now, d.step_start())
+            return
         if self.tracing:
-            rows = self.rows
-            if rows is not None:  # DeferredSamples.row, written out (and Drivetrain.step_start)
-                rows.times.append(now)
-                rows.motor_times.append(d.motor_from if d.motor_time == d.time else d.motor_time)
-                if len(rows.times) > rows.block:
-                    rows.cut_after(now)
+            # the short path's row: DeferredSamples.command written out while the block has
+            # room for it; the motors were caught up to now above, so their step to it began at
+            # motor_from (Drivetrain.step_start)
+            if len(self.row_times) < self.row_room:
+                self.row_times.append(now)
+                self.row_motor_times.append(d.motor_from)
             else:
-                self.sample(now)
+                self._row(now, d.motor_from)
+
+    def _row(self, now: int, motor_time: float) -> None:
+        """A command's trace sample at now, with where the motors' step to it began: a row of
+        the log's (the block cut after it if it fills it), or the brick's sample."""
+        rows = self.rows
+        if rows is not None:
+            rows.command(now, motor_time)
+        else:
+            self.sample(now)
+
+    def log_rows(self, log: DeferredSamples | None) -> None:
+        """Where the commands' rows go from now: straight to `log`, or (None) to `sample`."""
+        self.rows = log
+        if log is None:
+            self.row_times, self.row_motor_times, self.row_room = (), (), 0
+        else:
+            self.row_times, self.row_motor_times, self.row_room = log.times, log.motor_times, log.block
 
     def _saturated(self, port: int, clamped: bool) -> None:
         """The port's flag changed: the trace's entry, if it logs one."""

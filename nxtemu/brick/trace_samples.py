@@ -121,7 +121,9 @@ class DeferredSamples:
         # watched variables here, the replay's timeline: the brick sets it), so that each is a row
         self.implicit = not watch
         # the rows' times [ns] and the drivetrain's motor time at each: lists, whose append is a
-        # quarter of a typed array's (which parses its argument), of values that exist already
+        # quarter of a typed array's (which parses its argument), of values that exist already;
+        # the same two lists from block to block, cleared in place, since the motor ports append
+        # to them (MotorPorts.log_rows)
         self.times: list[int] = []
         self.motor_times: list[float] = []
         self.watched: list[float] = []  # len(watch) a row
@@ -150,8 +152,10 @@ class DeferredSamples:
             self.snaps.append(snap)
         t_ns = round(drive.time * 1e9)
         flag_a, flag_b, flag_c = self.saturated
+        # the motor time where the step began: Drivetrain.step_start, written out
         entries.append((len(self.times), 2 * t_ns + (not drive.acting), len(self.snaps) - 1,
-                        drive.step_start(), flag_a, flag_b, flag_c))
+                        drive.motor_from if drive.motor_time == drive.time else drive.motor_time,
+                        flag_a, flag_b, flag_c))
         if len(entries) > self.block:
             # the firmware's may act again at t_ns: a sample at t_ns, which sees all it does
             # there, is left to the next block (the entries at t_ns move there with it)
@@ -166,10 +170,18 @@ class DeferredSamples:
         self.entries.append((len(self.times), key, len(self.snaps) - 1, motor_time, *flags))
 
     def row(self, t_ns: int) -> None:
-        """A sample's row at t_ns, the drivetrain's time (MotorPorts.set_power writes it out),
-        with where the motors' step to it began."""
+        """A sample's row at t_ns, the drivetrain's time, with where the motors' step to it began."""
         self.times.append(t_ns)
         self.motor_times.append(self.drive.step_start())
+
+    def command(self, t_ns: int, motor_time: float) -> None:
+        """A motor command's row at t_ns, the drivetrain's time, with where the motors' step to
+        it began (MotorPorts.set_power writes it out while the block has room); the block cut
+        after it once its rows fill it."""
+        self.times.append(t_ns)
+        self.motor_times.append(motor_time)
+        if len(self.times) > self.block:
+            self.cut_after(t_ns)
 
     def sample(self, t_ns: int) -> None:
         """A sample at t_ns, a row of its own, with the watched values read now: every sample
@@ -231,7 +243,9 @@ class DeferredSamples:
         if columns is None and kept[2] != 0:  # the carry is the block's first snapshot's: not the next's
             self.carry = None
         snaps = self.snaps
-        self.times, self.motor_times, self.watched, self.entries, self.snaps = [], [], [], [], []
+        self.times.clear()  # in place: see __init__
+        self.motor_times.clear()
+        self.watched, self.entries, self.snaps = [], [], []
         self.start_ns = end_ns
         self.due_ns = self.start_ns + self.block * self.period_ns
         self.snap = _NO_SNAPSHOT
