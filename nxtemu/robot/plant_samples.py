@@ -105,6 +105,7 @@ def port_columns(angle0, speed0, w_ss, a, tau, direction, zero, offset, lengths,
     # each row's value in a table of the points, then the stops, a port after another: flat
     cells = w_ss.size
     index = np.arange(cells).reshape(w_ss.shape).repeat(lengths, axis=1) + cells * held
+
     def both(first, then):
         return np.concatenate((first, then), axis=None)
 
@@ -291,8 +292,8 @@ def _quadrature(t0, t1, theta0, wheels, c: float, b: float) -> tuple[np.ndarray,
         half = 0.5 * width
         # each row's nodes, n * 4 of them (panel midpoints plus the Gauss-Legendre offsets): a line
         # a node and a column a row for a panel or two (numpy's loops then run along the rows), a
-        # line a row for more (as for the pose where a transient ends, a few rows of many panels).
-        # Either way a row's nodes are summed in their order, whatever the rows beside it.
+        # line a row for more (steps long against a time constant, mostly few rows). Either way
+        # a row's nodes are summed in their order, whatever the rows beside it.
         t = (t0[rows] + ((np.arange(n) + 0.5)[:, None] * width)[:, None, :]
              + _NODES[None, :, None] * half).reshape(-1, len(width))
         lines = n <= 2
