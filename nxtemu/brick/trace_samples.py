@@ -51,6 +51,7 @@ class Snapshots(Protocol):
 
     time: float
     motor_time: float
+    motor_from: float
     acting: bool
     trace_log: DeferredSamples | None
 
@@ -169,17 +170,15 @@ class DeferredSamples:
             self.snaps.append(snap)
         self.entries.append((len(self.times), key, len(self.snaps) - 1, motor_time, *flags))
 
-    def row(self, t_ns: int) -> None:
+    def row(self, t_ns: int, motor_time: float) -> None:
         """A sample's row at t_ns, the drivetrain's time, with where the motors' step to it began."""
         self.times.append(t_ns)
-        self.motor_times.append(self.drive.step_start())
+        self.motor_times.append(motor_time)
 
     def command(self, t_ns: int, motor_time: float) -> None:
-        """A motor command's row at t_ns, the drivetrain's time, with where the motors' step to
-        it began (MotorPorts.set_power writes it out while the block has room); the block cut
-        after it once its rows fill it."""
-        self.times.append(t_ns)
-        self.motor_times.append(motor_time)
+        """A motor command's row (MotorPorts.set_power writes it out while the block has room);
+        the block cut after it once its rows fill it."""
+        self.row(t_ns, motor_time)
         if len(self.times) > self.block:
             self.cut_after(t_ns)
 
@@ -190,7 +189,7 @@ class DeferredSamples:
             self.cut_after(t_ns)
         if self.implicit:
             self.taken_ns = max(self.taken_ns, self._after(t_ns))
-        self.row(t_ns)
+        self.row(t_ns, self.drive.step_start())
         if self.watch:
             self.watched.extend([float(get()) for get in self.watch])
 
