@@ -461,3 +461,42 @@ def test_blocks_cut_while_the_firmware_acts_change_nothing(run_robotc, monkeypat
     whole = run()
     monkeypatch.setattr("nxtemu.brick.trace_samples.BLOCK", block)
     assert run() == whole
+
+
+TETRIX_DRIVE = """
+#pragma config(Hubs,  S1, HTMotor,  HTMotor,  none,     none)
+#pragma config(Sensor, S1,     ,               sensorI2CMuxController)
+#pragma config(Motor,  mtr_S1_C1_1,     left,     tmotorTetrix, openLoop)
+#pragma config(Motor,  mtr_S1_C2_1,     right,    tmotorTetrix, openLoop, reversed)
+task main() {
+  for (int i = 0; i < 40; i++) {
+    motor[left] = 30 + i; motor[right] = 70 - i; motor[motorB] = i; wait1Msec(30);
+  }
+  motor[left] = 0; motor[right] = 0; wait1Msec(500);
+}
+"""
+
+
+def test_wheels_on_tetrix_shafts_follow_the_shafts_laws_and_the_ports_powers_stay_whole(
+        run_robotc, monkeypatch):
+    """TETRIX shafts as the wheels (first-order, so the trace takes snapshots): the wheels'
+    laws come from the shafts' powers, which the drivetrain holds as floats, while the NXT
+    ports' powers stay whole numbers, as stepwise."""
+    from nxtemu.robot.config import robot_from_table
+    robot = robot_from_table({"wheel_radius": 0.0508, "axle_length": 0.38, "right_reversed": True,
+                              "tetrix": {"left": ["mtr_S1_C1_1"], "right": ["mtr_S1_C2_1"],
+                                         "motor": {"model": "first_order"}}})
+    laws = []
+    original = Drivetrain.laws
+    monkeypatch.setattr(Drivetrain, "laws", lambda self, *args: laws.append(1) or original(self, *args))
+
+    def run():
+        return run_robotc(TETRIX_DRIVE, robot=robot, time_limit_s=2, trace_period_s=0.01)
+    fast = run().trace
+    assert laws  # from snapshots
+    slow = stepwise(monkeypatch, run).trace
+    assert [c.typecode for c in fast._data] == [c.typecode for c in slow._data]
+    a, b = fast.arrays(), slow.arrays()
+    assert len(a["t"]) == len(b["t"]) > 200 and a["power_B"].max() == 39
+    assert_stepwise(a, b)
+    assert a["x"][-1] > 0.5 and abs(a["theta"][-1]) > 0.02  # driven by the shafts, turning

@@ -4,11 +4,12 @@ every change of a law. A mixin of nxtemu.brick.drivetrain.Drivetrain, whose stat
 
 from __future__ import annotations
 
+import struct
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from nxtemu.brick.trace_samples import PORT_FIELDS, SPEEDS, DeferredSamples, Snapshot
+from nxtemu.brick.trace_samples import DIRECTIONS, PORT_FIELDS, SPEEDS, DeferredSamples, Snapshot
 from nxtemu.robot.motor import SETTLED_RAD
 from nxtemu.robot.plant_batch import as_table
 from nxtemu.robot.pose import Pose
@@ -101,30 +102,45 @@ class TraceView:
                 m2.angle, m2.speed, m2.direction, m2._zero, m2.encoder_offset]
             if self._pending:
                 self._waiting.append((len(self._pending), point))
-        return Snapshot(
-            point, (m0.direction * m0.power, m1.direction * m1.power, m2.direction * m2.power),
-            (m0.power, m0.coast, m1.power, m1.coast, m2.power, m2.coast,
-             left.power, left.coast, right.power, right.coast))
+        inputs = (m0.power, m1.power, m2.power, m0.coast, m1.coast, m2.coast)
+        if self._shafts:  # a wheel may be an added shaft: the wheels' own
+            inputs += (left.power, left.coast, right.power, right.coast)
+        return Snapshot(point, inputs)
 
-    def laws(self, snaps: list[Snapshot], points: np.ndarray) -> np.ndarray:
+    def laws(self, snaps: list[Snapshot], points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Each snapshot's speed laws from its point on (`points`, a row each), a row of
         (w_ss, a, tau) of w_ss + a exp(-t / tau) for each port, then for the left and the right
         wheel: a = 0 once settled (Segment.approach), the wheels' in ground terms from the
         speeds the plant started its piece with (DiffDrive.advance), the targets at each
-        snapshot's powers in one call a motor (Motor.targets)."""
+        snapshot's powers in one call a motor (Motor.targets). Also each port's applied
+        power as the trace shows it, its direction times its power, a row a snapshot:
+        integers unless a port's power is a float (as Python's product would be)."""
+        ports = len(self._motors)
+        rows = [snap.inputs for snap in snaps]  # powers, then coasts, a port each (then the wheels')
+        try:  # whole powers, as a program's are: packed as integers, at a third of doubles' cost
+            inputs = as_table(rows, len(rows[0]), np.int64)
+        except struct.error:  # a power with a fraction (a shaft's, a regulated one)
+            inputs = as_table(rows, len(rows[0]))
+        powers = inputs[:, :ports]
+        if powers.dtype != np.int64 and all(type(power) is int for row in rows for power in row[:ports]):
+            powers = powers.astype(np.int64)  # the ports' are whole: a shaft's was not
+        powers = points[:, DIRECTIONS::PORT_FIELDS].astype(powers.dtype) * powers
         motors = (*self._motors, *self._wheels)
-        inputs = as_table([snap.inputs for snap in snaps], 2 * len(motors))  # power, coast a motor
         targets = np.empty((len(snaps), 2 * len(motors)))
         for i, motor in enumerate(motors):
-            if i >= len(self._motors) and motor in self._motors:  # a wheel that is a port: its targets
-                targets[:, 2 * i:2 * i + 2] = targets[:, 2 * self._motors.index(motor):][:, :2]
+            if i < ports:
+                power, coast = inputs[:, i], inputs[:, ports + i]
+            elif not self._shafts:  # the wheels are two of the ports: their targets
+                port = 2 * self._motors.index(motor)
+                targets[:, 2 * i:2 * i + 2] = targets[:, port:port + 2]
+                continue
             else:
                 power, coast = inputs[:, 2 * i], inputs[:, 2 * i + 1]
-                targets[:, 2 * i], targets[:, 2 * i + 1] = motor.targets(power, coast)
+            targets[:, 2 * i], targets[:, 2 * i + 1] = motor.targets(power, coast)
         w_ss, tau = targets[:, 0::2], targets[:, 1::2]
         a = np.concatenate((points[:, SPEEDS::PORT_FIELDS], points[:, 5:7]), axis=1) - w_ss
         gains = np.array((1.0,) * len(self._motors) + self.plant.ground_gains(self._slip()))
         laws = np.empty((len(snaps), 3 * len(motors)))
         laws[:, 0::3], laws[:, 1::3], laws[:, 2::3] = gains * w_ss, gains * a, tau
         laws[:, 1::3][np.abs(a) * tau < SETTLED_RAD] = 0.0
-        return laws
+        return laws, powers

@@ -30,6 +30,7 @@ PORTS = 3
 _POINT = 7
 PORT_FIELDS = 5
 SPEEDS = _POINT + 1  # the first port's speed
+DIRECTIONS = _POINT + 2  # the first port's direction
 _FIELDS = _POINT + PORTS * PORT_FIELDS  # a point's values
 
 
@@ -37,12 +38,12 @@ _FIELDS = _POINT + PORTS * PORT_FIELDS  # a point's values
 class Snapshot:
     """The drivetrain's state where its motors and its plant were last brought (Drivetrain.snapshot)."""
 
-    __slots__ = ("point", "powers", "inputs")
+    __slots__ = ("point", "inputs")
 
-    def __init__(self, point: tuple[float, ...], powers: tuple[float, ...], inputs: tuple = ()):
+    def __init__(self, point: tuple[float, ...], inputs: tuple = ()):
         self.point = point
-        self.powers = powers  # each port's applied power, as the trace shows it
-        self.inputs = inputs  # what the speed laws follow from (Drivetrain.laws)
+        # what the speed laws and the powers the trace shows follow from (Drivetrain.laws)
+        self.inputs = inputs
 
 
 class Snapshots(Protocol):
@@ -59,7 +60,7 @@ class Snapshots(Protocol):
 
     def snapshot(self) -> Snapshot: ...
 
-    def laws(self, snaps: list[Snapshot], points: np.ndarray) -> np.ndarray: ...
+    def laws(self, snaps: list[Snapshot], points: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
 
     def pose_here(self, t: float) -> tuple[float, float, float] | None: ...
 
@@ -308,7 +309,8 @@ class DeferredSamples:
         snaps = self.snaps
         self.drive.settle_plant()  # the snapshots' poses, worked out with the plant's pending pieces
         points = as_table([snap.point for snap in snaps], _FIELDS).T  # a field a line
-        laws = self.drive.laws(snaps, points.T).T  # (w_ss, a, tau) a line each, ports then wheels
+        laws, powers = self.drive.laws(snaps, points.T)
+        laws = laws.T  # (w_ss, a, tau) a line each, ports then wheels
         lengths = np.bincount(which, minlength=len(snaps))  # each snapshot's rows, one after another
         motor_t0 = points[0].repeat(lengths)
         s, s_plant = t - motor_t0, t - points[1].repeat(lengths)
@@ -335,8 +337,7 @@ class DeferredSamples:
         *pose, onward = poses(points[2:5], laws[wheels:wheels + 3], laws[wheels + 3:], lengths, s_plant,
                               before_plant, c, b, None if carry is None else carry[2:4])
         self.carry = (s_plant[-1], s[-1], *onward, before[-1]) if which[-1] == last else None
-        # int64 unless one is a float
-        powers = np.array([snap.powers for snap in snaps]).T.repeat(lengths, axis=1)
+        powers = powers.T.repeat(lengths, axis=1)
         columns: list = [t, *pose]
         # the ports side by side: a line a port of each of angle, speed, direction, zero, offset
         state = points[_POINT:_POINT + PORTS * PORT_FIELDS].reshape(PORTS, PORT_FIELDS, -1).transpose(1, 0, 2)

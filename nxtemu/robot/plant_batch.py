@@ -31,9 +31,9 @@ _WEIGHTS = np.array([weight for _, weight in _NODE_WEIGHTS])
 FIELDS = 11
 
 
-def as_table(rows: list, width: int) -> np.ndarray:
-    """Rows of `width` numbers (tuples or lists) as a float64 array, a line each."""
-    return as_column(chain.from_iterable(rows), len(rows) * width).reshape(-1, width)
+def as_table(rows: list, width: int, dtype: type = np.float64) -> np.ndarray:
+    """Rows of `width` numbers (tuples or lists) as an array, a line each (as_column)."""
+    return as_column(chain.from_iterable(rows), len(rows) * width, dtype).reshape(-1, width)
 
 
 def as_column(values, count: int, dtype: type = np.float64) -> np.ndarray:
