@@ -216,7 +216,7 @@ def poses(pose0, left, right, lengths, s, since, c: float, b: float,
 # Runs of rows are added up in tables, one for the runs of each class of length (a table's
 # width at most 8 times its runs' lengths, so a table holds at most 8 values a row); a longer
 # run on its own.
-_RUN_CLASSES = (8, 64, 512)
+_RUN_CLASSES = np.array((8, 64, 512))
 
 
 def _complex(x, y):
@@ -229,32 +229,36 @@ def _complex(x, y):
 def _chain(start, steps, first):
     """start + steps[0] + steps[1] + ... added in turn over each run of rows from a `first`
     (which holds the run's start), the sum after each step: x + 1j y (a complex sum adds each
-    part on its own, as the plant adds x and y). Runs of a class of length are laid side by
-    side, a column each, so that one cumsum down the table adds each in its order."""
+    part on its own, as the plant adds x and y). The runs of each class of length are laid side
+    by side in a table of their own, a column a run (its start, then its steps down it), so that
+    one cumsum down a table adds each run in its order; a longer run is a column of its own. The
+    tables share one buffer, which the steps go into and the sums come out of in a call each."""
     heads = np.flatnonzero(first)
-    lengths = np.diff(np.append(heads, len(steps)))
-    sums = np.empty(len(steps), dtype=complex)
-    low = 0
-    for width in _RUN_CLASSES:
-        chosen = np.flatnonzero((lengths > low) & (lengths <= width))
-        low = width
-        if not len(chosen):
-            continue
-        size, runs = lengths[chosen], len(chosen)
-        every = runs == len(heads)
-        rows = np.arange(len(steps)) if every else (
-            np.repeat(heads[chosen] - np.cumsum(size) + size, size) + np.arange(size.sum()))
-        # each row's cell in the table, flat: its place in its run (after the start) down, its
-        # run across
-        cell = (rows - np.repeat(heads[chosen], size) + 1) * runs + np.repeat(np.arange(runs), size)
-        table = np.zeros((size.max() + 1, runs), dtype=complex)
-        table[0] = start[heads[chosen]]
-        table.reshape(-1)[cell] = steps if every else steps[rows]
-        sums[rows] = np.cumsum(table, axis=0).reshape(-1).take(cell)
-    for head, length in zip(heads[lengths > low].tolist(), lengths[lengths > low].tolist()):
-        run = np.concatenate((start[head:head + 1], steps[head:head + length]))
-        sums[head:head + length] = np.cumsum(run)[1:]
-    return sums
+    lengths = np.diff(heads, append=len(steps))
+    classes = len(_RUN_CLASSES)
+    kind = np.searchsorted(_RUN_CLASSES, lengths)  # each run's class (`classes`: a longer run)
+    alone = kind == classes
+    kind[alone] = classes + np.arange(np.count_nonzero(alone))  # a class of its own each
+    runs = np.bincount(kind)
+    tallest = np.zeros(len(runs), dtype=np.int64)
+    np.maximum.at(tallest, kind, lengths + 1)
+    sizes = tallest * runs
+    # a run's column in its class's table; its start's cell in the buffer, its steps' below it
+    column = np.empty(len(heads), dtype=np.int64)
+    column[np.argsort(kind, kind="stable")] = np.arange(len(heads)) - (np.cumsum(runs) - runs).repeat(runs)
+    origin = (np.cumsum(sizes) - sizes).take(kind) + column
+    run = np.cumsum(first) - 1  # each step's run
+    cell = origin.take(run) + (np.arange(len(steps)) - heads.take(run) + 1) * runs.take(kind.take(run))
+    buffer = np.zeros(int(sizes.sum()), dtype=complex)
+    buffer[origin] = start.take(heads)
+    buffer[cell] = steps
+    at = 0
+    for count, size in zip(runs.tolist(), sizes.tolist()):
+        if count:
+            table = buffer[at:at + size].reshape(-1, count)
+            np.cumsum(table, axis=0, out=table)
+            at += size
+    return buffer.take(cell)
 
 
 def _heading(theta0, wheels, t, k: float):
