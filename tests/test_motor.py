@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from nxtemu.brick.drivetrain import Drivetrain
 from nxtemu.robot.config import PAPER_ROBOT, DisturbanceConfig, MotorConfig, RobotConfig, WheelConfig
-from nxtemu.robot.motor import SETTLED_RAD, Motor, Segment, SpeedProfile
+from nxtemu.robot.motor import SETTLED_RAD, Motor, Segment, SpeedProfile, targets
 
 TAU = PAPER_ROBOT.motor.time_constant_s
 # Relative round-off allowed on closed-form values: a few dozen float operations.
@@ -283,14 +283,22 @@ def test_a_transient_whose_remaining_angle_underflows_is_settled_from_its_start(
                                     dataclasses.replace(PAPER_ROBOT, power_offset=-0.5)],
                          ids=["paper", "deadband", "negative offset"])
 def test_targets_at_many_powers_are_target_at_each_bit_for_bit(config):
-    """The trace works out each snapshot's law with Motor.targets, numpy's doubles in the
-    order Motor.target takes: the same w_ss and tau at every power, over 100 (no saturation),
-    negative, below the deadband and the offset, zero braking and coasting."""
-    motor = Motor(config, gain=0.97, wheel=WheelConfig(gain=1.03, time_scale=1.1))
+    """The trace works out each snapshot's law with nxtemu.robot.motor.targets, numpy's doubles
+    in the order Motor.target takes, for several motors at once (a column each, with their own
+    gains and time scales): the same w_ss and tau at every power, over 100 (no saturation),
+    negative, below the deadband and the offset, zero braking and coasting; whole powers as
+    integers too."""
+    motors = (Motor(config, gain=0.97, wheel=WheelConfig(gain=1.03, time_scale=1.1)), Motor(config),
+              Motor(config, gain=1.02, wheel=WheelConfig(time_scale=0.9)))
     powers = [0, 0.3, 0.4372, 0.5, 1, 7, 7.99, 8, 8.01, 33.3, 50, 99.9, 100, 100.5, 250, 1100]
     powers += [-p for p in powers]
-    for coast in (False, True):
-        w_ss, tau = motor.targets(np.array(powers, dtype=float), np.full(len(powers), float(coast)))
-        expected = [motor.target(power, coast) for power in powers]
-        assert w_ss.tolist() == [w for w, _ in expected] and tau.tolist() == [t for _, t in expected]
-        assert [math.copysign(1, w) for w in w_ss] == [math.copysign(1, w) for w, _ in expected]
+    whole = [p for p in powers if p == int(p)]
+    for values, dtype in ((powers, float), (whole, np.int64)):
+        table = np.array([values[i:] + values[:i] for i in range(len(motors))], dtype=dtype).T
+        for coast in (False, True):
+            w_ss, tau = targets(motors, table, np.full(table.shape, coast))
+            for m, motor in enumerate(motors):
+                expected = [motor.target(power, coast) for power in table[:, m].tolist()]
+                assert w_ss[:, m].tolist() == [w for w, _ in expected], m
+                assert tau[:, m].tolist() == [t for _, t in expected], m
+                assert [math.copysign(1, w) for w in w_ss[:, m]] == [math.copysign(1, w) for w, _ in expected]

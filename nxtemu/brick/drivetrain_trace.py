@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from nxtemu.brick.trace_samples import DIRECTIONS, PORT_FIELDS, SPEEDS, DeferredSamples, Snapshot
-from nxtemu.robot.motor import SETTLED_RAD
+from nxtemu.robot.motor import SETTLED_RAD, targets
 from nxtemu.robot.plant_batch import as_table
 from nxtemu.robot.pose import Pose
 
@@ -112,7 +112,7 @@ class TraceView:
         (w_ss, a, tau) of w_ss + a exp(-t / tau) for each port, then for the left and the right
         wheel: a = 0 once settled (Segment.approach), the wheels' in ground terms from the
         speeds the plant started its piece with (DiffDrive.advance), the targets at each
-        snapshot's powers in one call a motor (Motor.targets). Also each port's applied
+        snapshot's powers (nxtemu.robot.motor.targets). Also each port's applied
         power as the trace shows it, its direction times its power, a row a snapshot:
         integers unless a port's power is a float (as Python's product would be)."""
         ports = len(self._motors)
@@ -125,22 +125,21 @@ class TraceView:
         if powers.dtype != np.int64 and all(type(power) is int for row in rows for power in row[:ports]):
             powers = powers.astype(np.int64)  # the ports' are whole: a shaft's was not
         powers = points[:, DIRECTIONS::PORT_FIELDS].astype(powers.dtype) * powers
-        motors = (*self._motors, *self._wheels)
-        targets = np.empty((len(snaps), 2 * len(motors)))
-        for i, motor in enumerate(motors):
-            if i < ports:
-                power, coast = inputs[:, i], inputs[:, ports + i]
-            elif not self._shafts:  # the wheels are two of the ports: their targets
-                port = 2 * self._motors.index(motor)
-                targets[:, 2 * i:2 * i + 2] = targets[:, port:port + 2]
-                continue
+        # the targets at each snapshot's powers: the ports' in one call, then the wheels' (the
+        # shafts' own powers when a wheel may be a shaft, else two of the ports')
+        w_ss, tau = np.empty((2, len(snaps), ports + 2))
+        w_ss[:, :ports], tau[:, :ports] = targets(self._motors, inputs[:, :ports], inputs[:, ports:2 * ports])
+        for k, motor in enumerate(self._wheels):
+            if self._shafts:
+                power = 2 * ports + 2 * k
+                w_ss[:, ports + k:ports + k + 1], tau[:, ports + k:ports + k + 1] = targets(
+                    (motor,), inputs[:, power:power + 1], inputs[:, power + 1:power + 2])
             else:
-                power, coast = inputs[:, 2 * i], inputs[:, 2 * i + 1]
-            targets[:, 2 * i], targets[:, 2 * i + 1] = motor.targets(power, coast)
-        w_ss, tau = targets[:, 0::2], targets[:, 1::2]
+                port = self._motors.index(motor)
+                w_ss[:, ports + k], tau[:, ports + k] = w_ss[:, port], tau[:, port]
         a = np.concatenate((points[:, SPEEDS::PORT_FIELDS], points[:, 5:7]), axis=1) - w_ss
         gains = np.array((1.0,) * len(self._motors) + self.plant.ground_gains(self._slip()))
-        laws = np.empty((len(snaps), 3 * len(motors)))
+        laws = np.empty((len(snaps), 3 * (ports + 2)))
         laws[:, 0::3], laws[:, 1::3], laws[:, 2::3] = gains * w_ss, gains * a, tau
         laws[:, 1::3][np.abs(a) * tau < SETTLED_RAD] = 0.0
         return laws, powers

@@ -10,6 +10,7 @@ plant needs the speed over the whole interval, not only at its end, so `advance`
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -254,20 +255,6 @@ class Motor:
         w_ss = math.radians(deg_s) * cfg.battery_v / cfg.nominal_v * self.gain
         return math.copysign(w_ss, power), cfg.time_constant_s * self.time_scale
 
-    def targets(self, powers: np.ndarray, coasts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """`target` at each of many powers and coast settings (arrays, a trace's snapshots), the
-        same operations in the same order on numpy's doubles, so the same values bit for bit."""
-        cfg, offset = self.config, self.robot.power_offset
-        magnitude = np.abs(powers)
-        stop = magnitude == 0
-        idle = stop | (magnitude < cfg.deadband) | (magnitude <= offset)
-        deg_s = (magnitude - offset) / self.robot.power_slope
-        w_ss = np.where(idle, 0.0, np.copysign(np.radians(deg_s) * cfg.battery_v / cfg.nominal_v * self.gain,
-                                               powers))
-        stopped = np.where(coasts != 0.0, cfg.coast_time_constant_s, cfg.brake_time_constant_s)
-        tau = np.where(stop, stopped, cfg.time_constant_s) * self.time_scale
-        return w_ss, tau
-
     def _dc_segments(self, dt: float, w0: float) -> tuple[Segment, ...]:
         """J dw/dt = Kt/Rm * u - beta * w - Fc * sign(w), solved exactly piece by piece.
 
@@ -295,3 +282,21 @@ class Motor:
             segment = Segment(t, stop, w_ss, w - w_ss, tau, phi)
             segments.append(segment)
             t, w, phi = stop, 0.0, float(segment.angle(stop))
+
+
+def targets(motors: Sequence[Motor], powers: np.ndarray, coasts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Motor.target of each of `motors` (of one config and robot, as the NXT's ports are) at
+    many powers and coast settings: arrays with a column a motor (a line a trace's snapshot),
+    each motor's gain and time scale along the columns. The same operations in the same order
+    on numpy's doubles, so the same values bit for bit, in one call for all the motors."""
+    cfg, robot = motors[0].config, motors[0].robot
+    gain = np.array([motor.gain for motor in motors])
+    time_scale = np.array([motor.time_scale for motor in motors])
+    magnitude = np.abs(powers)
+    stop = magnitude == 0
+    idle = stop | (magnitude < cfg.deadband) | (magnitude <= robot.power_offset)
+    deg_s = (magnitude - robot.power_offset) / robot.power_slope
+    w_ss = np.where(idle, 0.0, np.copysign(np.radians(deg_s) * cfg.battery_v / cfg.nominal_v * gain, powers))
+    stopped = np.where(coasts != 0.0, cfg.coast_time_constant_s, cfg.brake_time_constant_s)
+    tau = np.where(stop, stopped, cfg.time_constant_s) * time_scale
+    return w_ss, tau
