@@ -158,8 +158,6 @@ def poses(pose0, left, right, lengths, s, since, c: float, b: float,
     row: its (x, y), or, once its snapshot's transient is gone, the (x, y) where it went, as the
     rows after are on the arc from there (not from the last row, which is on it already)."""
     (x0, y0, theta0), (wl, al, tl), (wr, ar, tr) = pose0, left, right
-    at_rest = np.where(s > 0.0, 0.0, -0.0)  # a plant brought to a row adds 0.0, as it does here
-    x, y, theta = (v.repeat(lengths) + at_rest for v in (x0, y0, theta0))
     still = (wl == 0.0) & (wr == 0.0) & (al == 0.0) & (ar == 0.0)
     tl, tr = _safe(al, tl), _safe(ar, tr)
     wheels = (wl, al, tl, wr, ar, tr)
@@ -194,19 +192,28 @@ def poses(pose0, left, right, lengths, s, since, c: float, b: float,
             starts[0] = complex(*carry)
         xy = _chain(starts, _complex(qx, qy), first)
         heading = _heading(theta0.take(snap), near, t, c / b)
-        x[rows], y[rows], theta[rows] = xy.real[of_row], xy.imag[of_row], heading[of_row]
         star[:, gone] = xy.real[to_end], xy.imag[to_end], heading[to_end]
+    # each row from its snapshot's pose (+ 0.0, as a plant brought to it adds, but at the
+    # snapshot's instant), or, once its transient is gone, from the pose there: held if it has
+    # stopped (an arc of 0), on an arc otherwise. The held rows are the ends of their
+    # snapshots' rows, so one repeat of the two poses of each snapshot fills them.
+    rest = (wl == 0.0) & (wr == 0.0)
+    stopped = rest.take(there)
+    held = np.bincount(there[stopped], minlength=len(lengths)) if stopped.any() else None
+    at_rest = np.where(s > 0.0, 0.0, -0.0)
+    if held is None:
+        x, y, theta = (v.repeat(lengths) + at_rest for v in (x0, y0, theta0))
+    else:
+        table, counts = np.empty((3, 2 * len(lengths))), np.empty(2 * len(lengths), dtype=np.int64)
+        table[:, 0::2], table[:, 1::2] = (x0, y0, theta0), star
+        counts[0::2], counts[1::2] = lengths - held, held
+        x, y, theta = (v.repeat(counts) + at_rest for v in table)
+        at, there = at[~stopped], there[~stopped]
+    if steps:
+        x[rows], y[rows], theta[rows] = xy.real[of_row], xy.imag[of_row], heading[of_row]
     if len(at):
-        rest = (wl == 0.0) & (wr == 0.0)  # stopped once settled: where it stopped, + 0.0 as an arc of 0
-        stopped = rest.take(there)
-        if stopped.any():
-            held, moves = np.flatnonzero(stopped), np.flatnonzero(~stopped)
-            rows_held = at.take(held)
-            x[rows_held], y[rows_held], theta[rows_held] = star.take(there.take(held), axis=1) + 0.0
-            at, there = at.take(moves), there.take(moves)
-        if len(at):
-            x[at], y[at], theta[at] = _arcs(*star.take(there, axis=1), wl.take(there), wr.take(there),
-                                            s.take(at) - settle.take(there), c, b)
+        x[at], y[at], theta[at] = _arcs(*star.take(there, axis=1), wl.take(there), wr.take(there),
+                                        s.take(at) - settle.take(there), c, b)
     # (a block going on after the end: its first row's step to the end is empty, so the pose
     # there is this one again, + 0)
     onward = (star[0, index[-1]], star[1, index[-1]]) if late[-1] else (x[-1], y[-1])
