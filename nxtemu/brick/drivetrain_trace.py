@@ -70,29 +70,22 @@ class TraceView:
         run's pieces begin): the motors' and the plant's state where they were last brought,
         with what their laws follow from (`laws`). It stays the same object until a law
         changes (a PWM, a direction, coasting; an encoder's zero), since bringing a motor or
-        the plant forward only moves it along its law."""
+        the plant forward only moves it along its law.
+
+        Its pose is filled in when the plant is integrated, if pieces are pending (so that
+        tracing does not integrate at every power change). A change at the instant of the last
+        snapshot, with nothing brought forward since (the second of two commands in a turn),
+        shares its point, which the plant fills in place."""
         snap = self._snapshot
-        if snap is None:  # none yet, a law changed, or an encoder was reset
-            snap = self._snapshot = self._state()
-        return snap
-
-    def pose_here(self, t: float) -> Pose | None:
-        """The pose at t, if the plant has been brought to t (as it is at the end of a run,
-        its pose read)."""
-        self.settle_plant()
-        return self.plant.pose if self._plant_time == t else None
-
-    def _state(self) -> Snapshot:
-        """The snapshot now; its pose filled in when the plant is integrated, if pieces are
-        pending (so that tracing does not integrate at every power change). A change at the
-        instant of the last snapshot, with nothing brought forward since (the second of two
-        commands in a turn), shares its point, which the plant fills in place."""
+        if snap is not None:
+            return snap
+        # none yet, a law changed, or an encoder was reset: a new one, made here (this runs at
+        # most law changes: one call, and Snapshot has no __init__ to call)
         m0, m1, m2 = self._motors
-        left, right = self._wheels
         point = self._point
         if point is None or point[0] != self.motor_time or point[1] != self._plant_time:
             # unpacked first: a list display with a starred item appends each item after it
-            # one by one (this runs at most law changes)
+            # one by one
             x, y, theta = self.plant.pose
             speed_l, speed_r = self._plant_speeds
             point = self._point = [
@@ -102,10 +95,19 @@ class TraceView:
                 m2.angle, m2.speed, m2.direction, m2._zero, m2.encoder_offset]
             if self._pending:
                 self._waiting.append((len(self._pending), point))
-        inputs = (m0.power, m1.power, m2.power, m0.coast, m1.coast, m2.coast)
+        snap = self._snapshot = Snapshot()
+        snap.point = point
+        snap.inputs = (m0.power, m1.power, m2.power, m0.coast, m1.coast, m2.coast)
         if self._shafts:  # a wheel may be an added shaft: the wheels' own
-            inputs += (left.power, left.coast, right.power, right.coast)
-        return Snapshot(point, inputs)
+            left, right = self._wheels
+            snap.inputs += (left.power, left.coast, right.power, right.coast)
+        return snap
+
+    def pose_here(self, t: float) -> Pose | None:
+        """The pose at t, if the plant has been brought to t (as it is at the end of a run,
+        its pose read)."""
+        self.settle_plant()
+        return self.plant.pose if self._plant_time == t else None
 
     def laws(self, snaps: list[Snapshot], points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Each snapshot's speed laws from its point on (`points`, a row each), a row of

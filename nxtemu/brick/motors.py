@@ -39,7 +39,7 @@ class MotorPorts:
         # (DeferredSamples.command, written out; the log keeps the lists from block to block):
         # no room without such a log, so that each row takes the general path, `_row`.
         self.rows: DeferredSamples | None = None
-        self.row_times: list[int] | tuple = ()
+        self.row_times: list[float] | tuple = ()
         self.row_motor_times: list[float] | tuple = ()
         self.row_room = 0
         self.powers = [0, 0, 0]  # as written
@@ -133,10 +133,11 @@ class MotorPorts:
             return
         if self.tracing:
             # the short path's row: DeferredSamples.command written out while the block has
-            # room for it; the motors were caught up to now above, so their step to it began at
-            # motor_from (Drivetrain.step_start)
+            # room for it, at the drivetrain's time (now, brought there above); the motors were
+            # caught up to now above, so their step to it began at motor_from
+            # (Drivetrain.step_start)
             if len(self.row_times) < self.row_room:
-                self.row_times.append(now)
+                self.row_times.append(d.time)
                 self.row_motor_times.append(d.motor_from)
             else:
                 self._row(now, d.motor_from)
@@ -163,7 +164,7 @@ class MotorPorts:
         self.saturated[port] = clamped
         log = self.drivetrain.trace_log
         if log is not None:
-            log.changed()
+            log.flagged()
 
     def encoder(self, port: int) -> int:
         if port >= NXT_MOTORS:

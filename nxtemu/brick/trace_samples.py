@@ -34,16 +34,23 @@ DIRECTIONS = _POINT + 2  # the first port's direction
 _FIELDS = _POINT + PORTS * PORT_FIELDS  # a point's values
 
 
-
 class Snapshot:
-    """The drivetrain's state where its motors and its plant were last brought (Drivetrain.snapshot)."""
+    """The drivetrain's state where its motors and its plant were last brought
+    (Drivetrain.snapshot): its `point` (the values above) and its `inputs`, what the speed laws
+    and the powers the trace shows follow from (Drivetrain.laws). It has no __init__, so that
+    making one calls no Python function (the drivetrain makes one at most law changes):
+    Drivetrain.snapshot sets the two, as `new_snapshot` does."""
 
     __slots__ = ("point", "inputs")
+    point: list[float] | tuple[float, ...]
+    inputs: tuple
 
-    def __init__(self, point: tuple[float, ...], inputs: tuple = ()):
-        self.point = point
-        # what the speed laws and the powers the trace shows follow from (Drivetrain.laws)
-        self.inputs = inputs
+
+def new_snapshot(point: list[float] | tuple[float, ...], inputs: tuple) -> Snapshot:
+    """A Snapshot of `point` and `inputs`."""
+    snap = Snapshot()
+    snap.point, snap.inputs = point, inputs
+    return snap
 
 
 class Snapshots(Protocol):
@@ -69,8 +76,8 @@ class Snapshots(Protocol):
     def settle_plant(self) -> None: ...
 
 
-_NO_SNAPSHOT = Snapshot((), ())  # none of the drivetrain's: what the log has before its first
-_ENTRY = 4 + PORTS  # an entry: rows before it, its key, the snapshot's index, motor time, flags
+_NO_SNAPSHOT = new_snapshot((), ())  # none of the drivetrain's: what the log has before its first
+_ENTRY = 5  # an entry: rows before it, its key, the snapshot's index, motor time, flags
 
 
 # The evaluation's numpy temporaries come and go a block at a time: glibc's malloc gives the
@@ -85,6 +92,11 @@ def _keep_heap() -> None:
     np.empty(_HEAP_HINT)
 
 
+def _bits(flags: list[bool]) -> int:
+    """Flags as the bits of an integer, bit p for flag p."""
+    return sum(flag << p for p, flag in enumerate(flags))
+
+
 class DeferredSamples:
     """Samples waiting to be evaluated, in a log of the least that tells them apart.
 
@@ -92,11 +104,12 @@ class DeferredSamples:
     every sample) is a row: its time and the motor time (where a motor brought forward would
     have dropped a settled transient), two lists, with the watched values. The periodic
     samples are implied by the period: nothing is logged for them. What rows and implied
-    samples share, the snapshot and the saturation flags, is an entry, written where they
-    change: the drivetrain calls `changed` after a law changes (a power, a direction, coasting,
-    an encoder reset, at a command or at the firmware's own instants) and the motor ports after
-    a flag does, so a row is two appends of values that exist already (MotorPorts.set_power
-    makes them) and the run does nothing at the periodic samples' instants. An implied sample
+    samples share, the snapshot and the saturation flags (an integer, bit p for port p), is an
+    entry, written where they change: the drivetrain calls `changed` after a law changes (a
+    power, a direction, coasting, an encoder reset, at a command or at the firmware's own
+    instants) and the motor ports `flagged` after a flag does, so a row is two appends of
+    values that exist already (MotorPorts.set_power makes them) and the run does nothing at
+    the periodic samples' instants. An implied sample
     takes its snapshot, flags and motor time from the latest row or entry before it. (What is
     not logged: where the motors were brought forward by an encoder read or a firmware tick
     that changed nothing. A sample taken there, as with a watched variable, sees it; an implied
@@ -118,15 +131,18 @@ class DeferredSamples:
         self.quantised = quantised
         self.watch = watch  # the watched values' readers
         self.saturated = saturated  # each port's flag, as the motor ports keep it
+        self.flags = _bits(saturated)  # the same as an entry holds them
         self.emit = emit  # takes the evaluated columns, in the trace's order
         # periodic samples implied by the period; False when something is read at each (the
         # watched variables here, the replay's timeline: the brick sets it), so that each is a row
         self.implicit = not watch
-        # the rows' times [ns] and the drivetrain's motor time at each: lists, whose append is a
-        # quarter of a typed array's (which parses its argument), of values that exist already;
-        # the same two lists from block to block, cleared in place, since the motor ports append
-        # to them (MotorPorts.log_rows)
-        self.times: list[int] = []
+        # the rows' times [s] (the drivetrain's, t_ns / 1e9, which gives t_ns back exactly:
+        # _rows) and the drivetrain's motor time at each: lists, whose append is a quarter of a
+        # typed array's (which parses its argument), of values that exist already, floats,
+        # which pack into numpy at a third of large integers' cost; the same two lists from
+        # block to block, cleared in place, since the motor ports append to them
+        # (MotorPorts.log_rows)
+        self.times: list[float] = []
         self.motor_times: list[float] = []
         self.watched: list[float] = []  # len(watch) a row
         self.entries: list[tuple] = []
@@ -140,40 +156,46 @@ class DeferredSamples:
         self.carry: tuple[float, float, float, float, float] | None = None
         _keep_heap()
         drive.trace_log = self
-        self._write(-2, drive.snapshot(), drive.motor_time, tuple(saturated))  # where the run starts
+        self._write(-2, drive.snapshot(), drive.motor_time, self.flags)  # where the run starts
 
     def changed(self) -> None:
-        """After a law or a saturation flag changed, at the drivetrain's time: an entry, for the
-        samples after that instant, and for the one at it if the firmware acted there (a
-        sample at a program command's instant was taken before the command; one at the
-        firmware's instant sees what the firmware did, as the drivetrain brought to it)."""
+        """After a law (or, through `flagged`, a saturation flag) changed, at the drivetrain's
+        time: an entry, for the samples after that instant, and for the one at it if the
+        firmware acted there (a sample at a program command's instant was taken before the
+        command; one at the firmware's instant sees what the firmware did, as the drivetrain
+        brought to it)."""
         drive, entries = self.drive, self.entries
         snap = drive.snapshot()
         if snap is not self.snap:  # _write, written out (this runs at every power change)
             self.snap = snap
             self.snaps.append(snap)
         t_ns = round(drive.time * 1e9)
-        flag_a, flag_b, flag_c = self.saturated
         # the motor time where the step began: Drivetrain.step_start, written out
         entries.append((len(self.times), 2 * t_ns + (not drive.acting), len(self.snaps) - 1,
                         drive.motor_from if drive.motor_time == drive.time else drive.motor_time,
-                        flag_a, flag_b, flag_c))
+                        self.flags))
         if len(entries) > self.block:
             # the firmware's may act again at t_ns: a sample at t_ns, which sees all it does
             # there, is left to the next block (the entries at t_ns move there with it)
             self.cut_after(t_ns - 1 if drive.acting else t_ns)
 
-    def _write(self, key: int, snap: Snapshot, motor_time: float, flags: tuple) -> None:
-        """An entry, with its key in time order: 2 t + 1 for a change at t ns after the samples
-        at t, 2 t before them, -2 before all."""
+    def flagged(self) -> None:
+        """After a port's saturation flag changed (the motor ports keep them): an entry."""
+        self.flags = _bits(self.saturated)
+        self.changed()
+
+    def _write(self, key: int, snap: Snapshot, motor_time: float, flags: int) -> None:
+        """An entry: the rows before it, its key in time order (2 t + 1 for a change at t ns after
+        the samples at t, 2 t before them, -2 before all), its snapshot's index, the motor time
+        and the flags."""
         if snap is not self.snap:
             self.snap = snap
             self.snaps.append(snap)
-        self.entries.append((len(self.times), key, len(self.snaps) - 1, motor_time, *flags))
+        self.entries.append((len(self.times), key, len(self.snaps) - 1, motor_time, flags))
 
     def row(self, t_ns: int, motor_time: float) -> None:
         """A sample's row at t_ns, the drivetrain's time, with where the motors' step to it began."""
-        self.times.append(t_ns)
+        self.times.append(t_ns / 1e9)
         self.motor_times.append(motor_time)
 
     def command(self, t_ns: int, motor_time: float) -> None:
@@ -250,7 +272,7 @@ class DeferredSamples:
         self.due_ns = self.start_ns + self.block * self.period_ns
         self.snap = _NO_SNAPSHOT
         for key, entry in ((-2, kept), *((entry[1], entry) for entry in reversed(later))):
-            self._write(key, snaps[entry[2]], entry[3], entry[4:])
+            self._write(key, snaps[entry[2]], entry[3], entry[4])
         return columns
 
     def _rows(self) -> tuple[np.ndarray, ...]:
@@ -262,16 +284,20 @@ class DeferredSamples:
         its grid index, the first implied sample after it (a row or an entry at t comes after
         the implied sample at t: that one was taken first)."""
         entries = as_table(self.entries, _ENTRY)
-        times = as_column(self.times, len(self.times), np.int64)
+        # a row's time in ns: t_ns / 1e9 times 1e9 is t_ns to within 2^-52 t_ns, under half a
+        # ns below 2^51 ns (26 days; a run is at most one, docs/limits.md), so rounded it is
+        # t_ns again
+        times_ns = np.rint(as_column(self.times, len(self.times)) * 1e9)
         row_mt = as_column(self.motor_times, len(self.times))
         before = entries[:, 0].astype(np.int64)  # entry e comes before row before[e]
-        entry_flags = entries[:, 4] + 2.0 * entries[:, 5] + 4.0 * entries[:, 6]
+        entry_flags = entries[:, 4]
         # each row's entry: the last of those before it (their count up to it, less one)
-        latest = np.cumsum(np.bincount(before, minlength=len(times) + 1))[:len(times)] - 1
+        latest = np.cumsum(np.bincount(before, minlength=len(times_ns) + 1))[:len(times_ns)] - 1
         row_snap, row_flags = entries[:, 2].take(latest), entry_flags.take(latest)
         n = (self.taken_ns - self.start_ns) // self.period_ns if self.implicit else 0
         if not n:
-            return times.astype(np.float64), row_snap, row_mt, row_flags
+            return times_ns, row_snap, row_mt, row_flags
+        times = times_ns.astype(np.int64)
         start, period = self.start_ns, self.period_ns
         row_grid = np.clip((times - start) // period + 1, 0, n)
         keys = entries[:, 1].astype(np.int64)  # 2 t (+ 1 after the sample at t), -2 before all
