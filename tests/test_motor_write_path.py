@@ -36,13 +36,30 @@ def clocked(d: Drivetrain, clock: list[int]):
     return synced_now
 
 
+class Log:
+    """A trace's log as the motor ports see it (DeferredSamples): its rows' lists, which the short
+    path appends to, and `command`, the long path's row."""
+
+    def __init__(self) -> None:
+        self.times: list[float] = []
+        self.motor_times: list[float] = []
+        self.block = 1000
+
+    def command(self, t_ns: int, motor_time: float) -> None:
+        self.times.append(t_ns / 1e9)
+        self.motor_times.append(motor_time)
+
+
 @pytest.mark.parametrize("setup", ["plain", "reflected", "regulated", "synced", "target"])
 def test_the_short_paths_match_the_general_ones_bit_for_bit(setup):
+    """Also each command's trace row: the drivetrain's time and where the motors' step to it
+    began, the same on both paths."""
     fast, general = Drivetrain(), Drivetrain()
     clock = [0]
     ports = MotorPorts(fast, clocked(fast, clock), lambda t_ns: None)
-    samples: list[int] = []
-    ports.sample, ports.tracing = samples.append, True
+    log = Log()
+    ports.tracing = True
+    ports.log_rows(log)  # type: ignore[arg-type]
     for d in (fast, general):
         if setup == "reflected":
             d.set_reflected(1, True)
@@ -59,6 +76,7 @@ def test_the_short_paths_match_the_general_ones_bit_for_bit(setup):
         clocked(general, clock)()
         saturated[port] = general.set_power(port, power)
         assert states(fast) == states(general), (ms, port, power)
+        assert (log.times[-1], log.motor_times[-1]) == (general.time, general.step_start())
         assert ports.saturated == saturated
         assert ports.powers[port] == power and type(ports.powers[port]) is type(power)
         clock[0] += 250_000
@@ -66,6 +84,24 @@ def test_the_short_paths_match_the_general_ones_bit_for_bit(setup):
         clocked(general, clock)()
         assert read == general.encoder(port)
         assert states(fast) == states(general), (ms, port, "encoder")
+    assert log.times == [(ms * 1_000_000 + 12_345) / 1e9 for ms, _, _ in SCRIPT]
+
+
+def test_a_trace_that_takes_each_sample_itself_takes_one_at_each_command():
+    """Without a log for the rows (a trace reading watched values at each sample), each command
+    takes the long path, which takes its sample: the same states as the general path's."""
+    fast, general = Drivetrain(), Drivetrain()
+    clock = [0]
+    ports = MotorPorts(fast, clocked(fast, clock), lambda t_ns: None)
+    samples: list[int] = []
+    ports.sample, ports.tracing = samples.append, True
+    ports.log_rows(None)
+    for ms, port, power in SCRIPT:
+        clock[0] = ms * 1_000_000 + 12_345
+        ports.set_power(port, power)
+        clocked(general, clock)()
+        general.set_power(port, power)
+        assert states(fast) == states(general), (ms, port, power)
     assert samples == [ms * 1_000_000 + 12_345 for ms, _, _ in SCRIPT]
 
 

@@ -17,6 +17,7 @@ from nxtemu.robot.motor import Motor
 from nxtemu.robot.plant import DiffDrive
 from nxtemu.robot.plant_samples import _chain, _quadrature, port_columns, poses
 from nxtemu.robot.pose import Pose
+from nxtemu.vm.run_types import SchedulerOptions
 
 # Odometry on the encoders, motor writes every 30 ms (most of them the power already applied),
 # an encoder reset, a power over 100 then one at it, waits of 30 and 37 ms, a brake to rest
@@ -221,7 +222,44 @@ def test_a_block_is_cut_when_its_rows_or_entries_fill_it(run_robotc, monkeypatch
     assert split == whole and len(whole) == 6000 + end_ms // 100 + 1 + 1 and end_ms > 3000
     ends, rows, entries = zip(*cuts)
     assert len(cuts) >= 6000 // 38 and list(ends) == sorted(ends)
-    assert max(rows) == 38 and max(entries) == 38  # rows filled some blocks, entries others
+    # rows filled some blocks (checked at the next instant: a command an instant here), entries
+    # others (checked at each)
+    assert max(rows) == 37 and max(entries) == 38
+
+
+# Three motor writes in one straight run of operations, so at one instant (the motor ports
+# bring the drivetrain there at the first), every millisecond, motor C's power changing at
+# every tenth
+ONE_INSTANT_WRITER = """
+task main()
+{
+    for (int i = 0; i < 600; i++) {
+        motor[motorA] = 20; motor[motorB] = 40; motor[motorC] = 60 + i / 10;
+        wait1Msec(1);
+    }
+}
+"""
+
+
+@pytest.mark.parametrize("op_cost_ns, most", [(10_000, 39), (0, 37)])
+def test_a_block_whose_rows_fill_it_takes_the_rest_of_their_instant(run_robotc, monkeypatch, op_cost_ns,
+                                                                    most):
+    """The rows' room is checked where the motor ports bring the drivetrain to a new instant
+    (MotorPorts.bring_to), so a block that fills at an instant takes all of that instant's
+    commands: 13 instants of 3 commands in a block of 37 rows. Without the inline clock (here
+    operations that cost no time) it is checked at each command, where Brick.synced_now brings
+    the drivetrain to now, and the rest of the instant's commands go to the next block. Either
+    way the trace is the trace evaluated at once."""
+    options = SchedulerOptions(op_cost_ns=op_cost_ns)
+    whole = run_robotc(ONE_INSTANT_WRITER, time_limit_s=2, trace_period_s=0.1, options=options).trace
+    cuts = []
+    monkeypatch.setattr("nxtemu.brick.trace_samples.BLOCK", 37)
+    original = DeferredSamples.cut
+    monkeypatch.setattr(DeferredSamples, "cut",
+                        lambda self, end: cuts.append(len(self.times)) or original(self, end))
+    split = run_robotc(ONE_INSTANT_WRITER, time_limit_s=2, trace_period_s=0.1, options=options).trace
+    assert split == whole and len(whole) == 1800 + 7 + 1  # the commands, a sample every 0.1 s, the end
+    assert max(cuts) == most and len(cuts) >= 1800 // most
 
 
 def test_a_row_of_the_trace_takes_under_100_bytes(run_robotc):

@@ -212,9 +212,13 @@ class Brick:
         read starts with."""
         now = self._scheduler.now_ns()
         recorder = self._recorder
-        if recorder is not None and recorder.next_ns <= now:
-            self.sync(now)  # samples are due
-            return now
+        if recorder is not None:
+            motors = self.motors
+            if len(motors.row_times) >= motors.row_room:  # as in MotorPorts.bring_to
+                motors.rows_full()
+            if recorder.next_ns <= now:
+                self.sync(now)  # samples are due
+                return now
         t = now / 1e9  # sync's tail, written out: no sample is due
         d = self.drivetrain
         if t > d.time:

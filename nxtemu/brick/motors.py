@@ -35,13 +35,16 @@ class MotorPorts:
         self.sample = sample  # takes the trace's sample at a time in ns
         self.tracing = False  # the brick's recorder is set (sample does nothing without one)
         # The trace's log when a command's row goes straight to it (`log_rows`), with its two
-        # lists, which set_power appends to while the block has room for the row
-        # (DeferredSamples.command, written out; the log keeps the lists from block to block):
-        # no room without such a log, so that each row takes the general path, `_row`.
+        # lists, which set_power's short path appends to (DeferredSamples.command, written out;
+        # the log keeps the lists from block to block), and their length when the block's rows
+        # fill it: checked where the motors bring the drivetrain to a new instant (bring_to,
+        # Brick.synced_now), not at each command, so a block's rows may pass it by the commands
+        # of one instant. Without such a log, rows are taken one by one (`_row`, on the long
+        # path) and the lists never fill.
         self.rows: DeferredSamples | None = None
         self.row_times: list[float] | tuple = ()
         self.row_motor_times: list[float] | tuple = ()
-        self.row_room = 0
+        self.row_room = 1
         self.powers = [0, 0, 0]  # as written
         self.encoder_targets = [0, 0, 0]
         self.saturated = [False, False, False]  # the last command on each port was clamped
@@ -63,17 +66,24 @@ class MotorPorts:
         self.synced_ops, self.synced_now0, self.synced_ns = -1, 0, 0
         # the powers a write applies as they are: in range of the clamp and of saturation
         self.open_limit = min(POWER_LIMIT, drivetrain.power_limit)
+        # those the short path takes: none when a trace takes each command's sample itself
+        # (`log_rows`), which the long path does
+        self.short_limit = self.open_limit
         self.whole_pwm = self.firmware.pwm is pwm  # the NXT's step, which keeps whole percents
 
     def bring_to(self, ops: int, now0: int) -> None:
         """synced_now at the instant of the inline clock (see __init__): the brick's sync when
-        trace samples are due, else the drivetrain's clock brought to now."""
+        trace samples are due, else the drivetrain's clock brought to now; first, with a
+        trace, its block cut if its rows fill it."""
         now = now0 + ops * self.clock["_opns"]
         self.synced_ops, self.synced_now0, self.synced_ns = ops, now0, now
         recorder = self.recorder
-        if recorder is not None and recorder.next_ns <= now:
-            self.sync(now)
-            return
+        if recorder is not None:
+            if len(self.row_times) >= self.row_room:
+                self.rows_full()
+            if recorder.next_ns <= now:
+                self.sync(now)
+                return
         t, d = now / 1e9, self.drivetrain
         if t > d.time:
             if d.firmware.next_event <= t:
@@ -102,7 +112,7 @@ class MotorPorts:
         self.powers[port] = power
         firmware = self.firmware
         state = self.states[port]
-        if (-self.open_limit <= power <= self.open_limit and firmware.next_event == math.inf
+        if (-self.short_limit <= power <= self.short_limit and firmware.next_event == math.inf
                 and firmware.sync_pair is None and state.goal is None and state.pending_target is None
                 and (state.running and state.regulation not in SPEED_REGULATED if power
                      else not state.running)):
@@ -132,15 +142,12 @@ class MotorPorts:
                 self._row(now, d.step_start())
             return
         if self.tracing:
-            # the short path's row: DeferredSamples.command written out while the block has
-            # room for it, at the drivetrain's time (now, brought there above); the motors were
-            # caught up to now above, so their step to it began at motor_from
-            # (Drivetrain.step_start)
-            if len(self.row_times) < self.row_room:
-                self.row_times.append(d.time)
-                self.row_motor_times.append(d.motor_from)
-            else:
-                self._row(now, d.motor_from)
+            # the short path's row, the log's (see __init__): DeferredSamples.command written
+            # out, at the drivetrain's time (now, brought there above), without the check of
+            # the block's room (made at the next instant); the motors were caught up to now
+            # above, so their step to it began at motor_from (Drivetrain.step_start)
+            self.row_times.append(d.time)
+            self.row_motor_times.append(d.motor_from)
 
     def _row(self, now: int, motor_time: float) -> None:
         """A command's trace sample at now, with where the motors' step to it began: a row of
@@ -152,12 +159,22 @@ class MotorPorts:
             self.sample(now)
 
     def log_rows(self, log: DeferredSamples | None) -> None:
-        """Where the commands' rows go from now: straight to `log`, or (None) to `sample`."""
+        """Where the commands' rows go from now: straight to `log`, or (None) to `sample`, each
+        by the long path when tracing (see __init__)."""
         self.rows = log
         if log is None:
-            self.row_times, self.row_motor_times, self.row_room = (), (), 0
+            self.row_times, self.row_motor_times, self.row_room = (), (), 1
+            self.short_limit = -1 if self.tracing else self.open_limit
         else:
             self.row_times, self.row_motor_times, self.row_room = log.times, log.motor_times, log.block
+            self.short_limit = self.open_limit
+
+    def rows_full(self) -> None:
+        """The log's block has as many rows as it holds, or more (from the commands of one
+        instant), and the drivetrain has not left their instant: the block cut there, as
+        DeferredSamples.command cuts it, before the next instant's."""
+        assert self.rows is not None
+        self.rows.cut_after(round(self.drivetrain.time * 1e9))
 
     def _saturated(self, port: int, clamped: bool) -> None:
         """The port's flag changed: the trace's entry, if it logs one."""

@@ -118,9 +118,11 @@ class DeferredSamples:
     or the reverse: docs/performance.md.)
 
     A block ends when its implied samples reach BLOCK (Brick.sync cuts it there), when its
-    rows or entries do, and at the end of the run. It goes on where the one before ended (the
-    pose, the last sample's time in its snapshot), so where the blocks split the run changes
-    nothing in the values."""
+    rows or entries do (the rows the motor ports append are counted where they bring the
+    drivetrain to a new instant, so a block may take the rest of the instant's commands beyond
+    BLOCK: MotorPorts.bring_to), and at the end of the run. It goes on where the one before
+    ended (the pose, the last sample's time in its snapshot), so where the blocks split the run
+    changes nothing in the values."""
 
     def __init__(self, drive: Snapshots, period_ns: int, wheel_radius: float, axle_length: float,
                  quantised: bool, watch: list[Callable[[], float]], saturated: list[bool],
@@ -199,8 +201,8 @@ class DeferredSamples:
         self.motor_times.append(motor_time)
 
     def command(self, t_ns: int, motor_time: float) -> None:
-        """A motor command's row (MotorPorts.set_power writes it out while the block has room);
-        the block cut after it once its rows fill it."""
+        """A motor command's row on the long path (MotorPorts.set_power's short path writes it
+        out); the block cut after it once its rows fill it."""
         self.row(t_ns, motor_time)
         if len(self.times) > self.block:
             self.cut_after(t_ns)
