@@ -306,24 +306,26 @@ class DeferredSamples:
         # the first implied sample at key 2 t_s >= the entry's: at or after t for the firmware's
         # (2 t), after t for a command's (2 t + 1), also where t falls between samples
         entry_grid = np.clip(-((2 * start - keys) // (2 * period)), 0, n)
-        # the records, entries and rows, in the order they were written (and so of their grid)
-        at_entry = before + np.arange(len(entries))
-        at_row = np.arange(len(times)) + latest + 1
-        records = len(entries) + len(times)
-        grid, snap, motor_time, flags = np.empty(records, dtype=np.int64), *np.empty((3, records))
-        grid[at_entry], snap[at_entry], motor_time[at_entry], flags[at_entry] = (
-            entry_grid, entries[:, 2], entries[:, 3], entry_flags)
-        grid[at_row], snap[at_row], motor_time[at_row], flags[at_row] = row_grid, row_snap, row_mt, row_flags
-        source = np.cumsum(np.bincount(grid, minlength=n + 1))[:n] - 1  # each implied sample's record
-        # in order: the rows after the implied samples before them, the implied ones in between
-        order = np.empty(len(times) + n, dtype=np.int64)
-        order[np.arange(len(times)) + row_grid] = np.arange(len(times))
+        # each implied sample's latest entry and latest row before it (-1: none), and of the two
+        # the later written (entries and rows are written in the order of their grid): the
+        # row, if there is one since that entry, else the entry (whose snapshot and flags the
+        # row has)
+        entry = np.cumsum(np.bincount(entry_grid, minlength=n + 1))[:n] - 1
         rows_before = np.cumsum(np.bincount(row_grid, minlength=n + 1))[:n]
-        order[np.arange(n) + rows_before] = len(times) + np.arange(n)
+        motor_time = entries[:, 3].take(entry)
+        if len(times):
+            row = rows_before - 1
+            np.copyto(motor_time, row_mt.take(row), where=row >= before.take(entry))
+        # in order: the rows after the implied samples before them, the implied ones in between
+        at_row, at_implied = np.arange(len(times)) + row_grid, np.arange(n) + rows_before
         implied = start + period * np.arange(n, dtype=np.int64)
-        return tuple(np.concatenate(pair).take(order) for pair in (
-            (times, implied), (row_snap, snap.take(source)), (row_mt, motor_time.take(source)),
-            (row_flags, flags.take(source))))
+        columns = []
+        for rows, samples in ((times, implied), (row_snap, entries[:, 2].take(entry)), (row_mt, motor_time),
+                              (row_flags, entry_flags.take(entry))):
+            column = np.empty(len(times) + n, dtype=rows.dtype)
+            column[at_row], column[at_implied] = rows, samples
+            columns.append(column)
+        return tuple(columns)
 
     def _columns(self, last: int) -> list:
         """The pending samples as the trace's columns, numpy arrays (the powers and the watched
