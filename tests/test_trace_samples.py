@@ -462,6 +462,27 @@ def test_columns_given_as_arrays_are_stored_as_rows_appended_one_by_one():
     assert [c.typecode for c in at_once._data] == list("dqdd") and at_once.rows[-1] == (2.5, -2 ** 40, 1.0, 1)
 
 
+@pytest.mark.parametrize("values, code, stored", [
+    (np.array([-128, 127], dtype=np.int8), "b", [-128, 127]),  # every int8 fits: not looked at
+    (np.array([True, False]), "b", [1, 0]),
+    (np.array([200, 3], dtype=np.uint8), "i", [200, 3]),  # a uint8 may not fit a byte: looked at
+    (np.array([3, 7], dtype=np.uint8), "b", [3, 7]),
+    (np.array([-129, 5], dtype=np.int16), "i", [-129, 5]),
+    (np.array([2 ** 31, 0], dtype=np.uint32), "q", [2 ** 31, 0])])
+def test_an_array_of_integers_widens_a_column_only_as_its_values_need(values, code, stored):
+    """A column holding every value of the array's dtype takes it as it is; otherwise the
+    values' range says how wide the column becomes, as appending them one by one does."""
+    trace, one_by_one = Trace(["n"]), Trace(["n"])
+    trace.extend([values])
+    for value in values.tolist():
+        one_by_one.append([value])
+    assert trace._data[0].typecode == one_by_one._data[0].typecode == code
+    assert trace.rows == one_by_one.rows == [(value,) for value in stored]
+    wide = Trace(["n"], [(2 ** 40,)])  # a column of 8-byte integers takes a byte's as they are
+    wide.extend([values])
+    assert wide._data[0].typecode == "q" and wide.rows[1:] == [(value,) for value in stored]
+
+
 # Speed regulation: the firmware changes the powers at its own ticks (every nPidUpdateInterval
 # ms), between the periodic samples and at them, while the program waits.
 PID_PROGRAM = """

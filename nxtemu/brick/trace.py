@@ -44,6 +44,12 @@ _BLOCK = 4096  # rows formatted at once when a trace is written
 _DTYPES = {code: np.dtype(kind) for code, kind in
            (("b", np.int8), ("i", np.intc), ("q", np.longlong), ("d", np.float64))}
 _INT_RANGES = {code: (int(np.iinfo(_DTYPES[code]).min), int(np.iinfo(_DTYPES[code]).max)) for code in "biq"}
+# the integer dtypes each code holds every value of: an array of one needs no range check
+_INTEGERS = (np.int8, np.int16, np.int32, np.int64, np.uint8, np.uint16, np.uint32, np.uint64)
+_HELD = {code: frozenset([np.dtype(np.bool_)] + [
+    np.dtype(kind) for kind in _INTEGERS
+    if _INT_RANGES[code][0] <= np.iinfo(kind).min and np.iinfo(kind).max <= _INT_RANGES[code][1]])
+    for code in "biq"}
 
 
 def column_names(watch: list[str]) -> list[str]:
@@ -109,16 +115,21 @@ class Trace:
                 self._widen(i, values)
 
     def _extend_array(self, i: int, values: np.ndarray) -> None:
+        """Column i extended by an array: widened first to what holds its values (a column of
+        doubles, or of a code that holds every value of the array's integer dtype, as a
+        trace's flags in int8, needs no look at them)."""
         if not len(values):
             return
+        column = self._data[i]
         if values.dtype.kind == "f":
             code = "d"
+        elif column.typecode == "d" or values.dtype in _HELD[column.typecode]:
+            code = column.typecode
         else:
-            low, high = int(values.min()), int(values.max())
+            low, high = int(np.minimum.reduce(values)), int(np.maximum.reduce(values))
             code = next(c for c in _WIDER
                         if c == "d" or _INT_RANGES[c][0] <= low and high <= _INT_RANGES[c][1])
-        column = self._data[i]
-        if _WIDER.index(code) > _WIDER.index(column.typecode):
+        if code != column.typecode and _WIDER.index(code) > _WIDER.index(column.typecode):
             column = self._data[i] = array(code, column)
         column.frombytes(memoryview(np.ascontiguousarray(values, dtype=_DTYPES[column.typecode])).cast("B"))
 
