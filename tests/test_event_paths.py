@@ -103,6 +103,19 @@ def test_a_run_by_the_short_paths_is_the_run_by_the_general_ones(source, seconds
     _same(fast, _general(program, seconds, trace_period_s=trace))
 
 
+@pytest.mark.parametrize("trace", [None, 0.01])
+def test_the_general_run_takes_every_motor_write_by_the_drivetrain(monkeypatch, trace) -> None:
+    """_general's runs are the reference of the short paths only if they take none of them:
+    every motor write goes through Drivetrain.set_power."""
+    from nxtemu.brick.motors import MotorPorts
+    writes, general = [], []
+    write, drive = MotorPorts.set_power, Drivetrain.set_power
+    monkeypatch.setattr(MotorPorts, "set_power", lambda self, *args: writes.append(1) or write(self, *args))
+    monkeypatch.setattr(Drivetrain, "set_power", lambda self, *args: general.append(1) or drive(self, *args))
+    _general(load_source(CONTROL_LOOP, "paths.c", dialect="robotc4"), 1.0, trace_period_s=trace)
+    assert len(writes) > 60 and len(general) == len(writes)
+
+
 def test_the_short_paths_with_costly_operations() -> None:
     """Operations of 1 ms: a turn computes for tens of ms, and the last turns reach the time
     limit inside their operations, where reads past the inline clock's last operation take the
