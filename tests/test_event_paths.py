@@ -77,13 +77,13 @@ def _general(program, time_limit_s: float, options: SchedulerOptions | None = No
     """The run by the general paths: a horizon past the limit (as another brick would set)
     makes every wait go through the queues, no inline clock makes every motor write and
     encoder read call Brick.synced_now, and a limit no power is within makes every motor
-    write Drivetrain.set_power."""
+    write Drivetrain.set_power (the short path's, MotorPorts.short_limit)."""
     session = running._prepare(program, robot=PAPER_ROBOT, time_limit_s=time_limit_s,
                                options=options, seed=0, trace_period_s=trace_period_s, watch=(),
                                world=EMPTY_WORLD, buttons=(), touch=(), files=None, datalog=None)
     session.scheduler.horizon_ns = session.scheduler.limit_ns + 1_000 * MS
     session.brick.motors.clock = {"_ops": 0, "_fast_ops": -1}
-    session.brick.motors.open_limit = -1.0
+    session.brick.motors.short_limit = -1.0
     outcome = session.scheduler.run(session.main)
     return running._conclude(session, outcome, 0.0)
 
