@@ -509,6 +509,34 @@ def test_a_sample_after_the_firmware_acted_between_samples_sees_what_it_did(
     assert_stepwise(a, b)
 
 
+# At 50 ms, on a sample and on a tick: a command, then speed regulation switched on, which puts
+# the firmware's first tick there, at the instant the drivetrain has reached already (after the
+# sample there and after the command); the tick sets the regulated PWM, 0 (no error yet).
+LATE_TICK = """
+task main() {
+  motor[motorA] = 30; wait1Msec(50);
+  motor[motorA] = 50; nMotorPIDSpeedCtrl[motorA] = mtrSpeedReg; wait1Msec(25);
+  motor[motorA] = 20; wait1Msec(50);
+}
+"""
+
+
+@pytest.mark.parametrize("block", [1, 2, 8192])
+def test_a_tick_at_an_instant_already_reached_comes_after_the_sample_there(
+        run_robotc, monkeypatch, free_cpu, block):
+    """The sample at 50 ms was taken before the command there (power 30); the firmware's tick
+    at 50 ms, which came after the command, is after it too (not seen until 60 ms)."""
+    monkeypatch.setattr("nxtemu.brick.trace_samples.BLOCK", block)
+
+    def run():
+        return run_robotc(LATE_TICK, time_limit_s=1, trace_period_s=0.01, options=free_cpu)
+    a, b = run().trace.arrays(), stepwise(monkeypatch, run).trace.arrays()
+    at = np.flatnonzero(b["t"] == 0.05)
+    assert list(b["power_A"][at]) == [30, 50] and b["power_A"][at[-1] + 1] == 0
+    assert len(a["t"]) == len(b["t"])
+    assert_stepwise(a, b)
+
+
 @pytest.mark.parametrize("interval, period", [(7, 0.01), (10, 0.005), (1, 0.005)])
 @pytest.mark.parametrize("block", [1, 2, 3, 37])
 def test_blocks_cut_while_the_firmware_acts_change_nothing(run_robotc, monkeypatch, interval, period, block):
