@@ -96,7 +96,9 @@ class Drivetrain(TraceView):
         self._snapshot: Snapshot | None = None  # the trace's, while nothing has changed
         self._point: list[float] | None = None  # the last snapshot's point, while nothing has moved
         self.trace_log: DeferredSamples | None = None  # a trace's log: told of every change of a law
-        self.acting = False  # the firmware acts at one of its instants (a sample there sees it)
+        # the firmware acts at one of its instants, one the clock had not reached (a sample there
+        # sees it: advance_to)
+        self.acting = False
         self.firmware = firmware if firmware is not None else Firmware(fidelity.pwm)
         self.firmware.attach(self._motors, self)
 
@@ -206,10 +208,13 @@ class Drivetrain(TraceView):
         if t < self.time:
             raise ValueError(f"time goes backwards: {t} s after {self.time} s")
         firmware = self.firmware
+        reached = self.time  # where the clock was: the trace's samples up to there were taken
         while firmware.next_event <= t:
             self.time = firmware.next_event
             self.catch_up()
-            self.acting = True
+            # at an instant the clock had reached (the firmware's first tick put at a command's
+            # instant), the firmware acts after the samples there, as a command does
+            self.acting = self.time > reached
             firmware.act()
             self.acting = False
         self.time = t
