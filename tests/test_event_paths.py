@@ -77,13 +77,13 @@ def _general(program, time_limit_s: float, options: SchedulerOptions | None = No
     """The run by the general paths: a horizon past the limit (as another brick would set)
     makes every wait go through the queues, no inline clock makes every motor write and
     encoder read call Brick.synced_now, and a limit no power is within makes every motor
-    write Drivetrain.set_power."""
+    write Drivetrain.set_power (the short path's, MotorPorts.short_limit)."""
     session = running._prepare(program, robot=PAPER_ROBOT, time_limit_s=time_limit_s,
                                options=options, seed=0, trace_period_s=trace_period_s, watch=(),
                                world=EMPTY_WORLD, buttons=(), touch=(), files=None, datalog=None)
     session.scheduler.horizon_ns = session.scheduler.limit_ns + 1_000 * MS
     session.brick.motors.clock = {"_ops": 0, "_fast_ops": -1}
-    session.brick.motors.open_limit = -1.0
+    session.brick.motors.short_limit = -1.0
     outcome = session.scheduler.run(session.main)
     return running._conclude(session, outcome, 0.0)
 
@@ -101,6 +101,19 @@ def test_a_run_by_the_short_paths_is_the_run_by_the_general_ones(source, seconds
     assert fast.final_pose.x != 0.0 and fast.operations > 1000
     assert (fast.trace is None) == (trace is None)
     _same(fast, _general(program, seconds, trace_period_s=trace))
+
+
+@pytest.mark.parametrize("trace", [None, 0.01])
+def test_the_general_run_takes_every_motor_write_by_the_drivetrain(monkeypatch, trace) -> None:
+    """_general's runs are the reference of the short paths only if they take none of them:
+    every motor write goes through Drivetrain.set_power."""
+    from nxtemu.brick.motors import MotorPorts
+    writes, general = [], []
+    write, drive = MotorPorts.set_power, Drivetrain.set_power
+    monkeypatch.setattr(MotorPorts, "set_power", lambda self, *args: writes.append(1) or write(self, *args))
+    monkeypatch.setattr(Drivetrain, "set_power", lambda self, *args: general.append(1) or drive(self, *args))
+    _general(load_source(CONTROL_LOOP, "paths.c", dialect="robotc4"), 1.0, trace_period_s=trace)
+    assert len(writes) > 60 and len(general) == len(writes)
 
 
 def test_the_short_paths_with_costly_operations() -> None:
