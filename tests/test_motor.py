@@ -302,3 +302,6 @@ def test_targets_at_many_powers_are_target_at_each_bit_for_bit(config):
                 assert w_ss[:, m].tolist() == [w for w, _ in expected], m
                 assert tau[:, m].tolist() == [t for _, t in expected], m
                 assert [math.copysign(1, w) for w in w_ss[:, m]] == [math.copysign(1, w) for w, _ in expected]
+    other = Motor(dataclasses.replace(config, power_offset=config.power_offset + 1.0))
+    with pytest.raises(ValueError, match="more than one config"):
+        targets((motors[0], other), table[:, :2], np.zeros(table[:, :2].shape))

@@ -290,6 +290,8 @@ def targets(motors: Sequence[Motor], powers: np.ndarray, coasts: np.ndarray) -> 
     each motor's gain and time scale along the columns. The same operations in the same order
     on numpy's doubles, so the same values bit for bit, in one call for all the motors."""
     cfg, robot = motors[0].config, motors[0].robot
+    if any(motor.config is not cfg or motor.robot is not robot for motor in motors):
+        raise ValueError("targets: the motors are of more than one config")
     gain = np.array([motor.gain for motor in motors])
     time_scale = np.array([motor.time_scale for motor in motors])
     magnitude = np.abs(powers)
