@@ -204,10 +204,10 @@ def poses(pose0, left, right, lengths, s, since, c: float, b: float,
     if held is None:
         x, y, theta = (v.repeat(lengths) + at_rest for v in (x0, y0, theta0))
     else:
-        table, counts = np.empty((3, 2 * len(lengths))), np.empty(2 * len(lengths), dtype=np.int64)
+        table, spans = np.empty((3, 2 * len(lengths))), np.empty(2 * len(lengths), dtype=np.int64)
         table[:, 0::2], table[:, 1::2] = (x0, y0, theta0), star
-        counts[0::2], counts[1::2] = lengths - held, held
-        x, y, theta = (v.repeat(counts) + at_rest for v in table)
+        spans[0::2], spans[1::2] = lengths - held, held
+        x, y, theta = (v.repeat(spans) + at_rest for v in table)
         at, there = at[~stopped], there[~stopped]
     if steps:
         x[rows], y[rows], theta[rows] = xy.real[of_row], xy.imag[of_row], heading[of_row]
